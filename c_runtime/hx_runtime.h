@@ -17,7 +17,15 @@ extern "C" {
 #endif
 
 /* The helpers below run on every call of every generated function: static inline, so that they
- * compile into the wrappers (no call, and the compiler sees the small fixed sizes). */
+ * compile into the wrappers (no call, and the compiler sees the small fixed sizes). GCC and Clang
+ * otherwise keep hx_rt_sincos out of line as one shared clone, and the call, its frame and the
+ * round trip of the angles through memory cost ~8 ns of the ~25 ns of a mass-matrix call (measured,
+ * docs/benchmarks.md); when optimising for size (-Os, firmware) the compiler decides. */
+#if defined(__GNUC__) && !defined(__OPTIMIZE_SIZE__)
+#define HX_RT_HOT_INLINE __attribute__((always_inline)) inline
+#else
+#define HX_RT_HOT_INLINE inline
+#endif
 
 /* 1 if all n values are finite (no NaN, no +-Inf), else 0. n <= 0 gives 1.
  * On the bit pattern: a value is not finite exactly when its exponent bits are all ones. Integer
@@ -65,6 +73,18 @@ static inline int hx_rt_chol3(const hx_real *A, hx_real shift, hx_real min_pivot
   return 0;
 }
 
+/*
+ * Joint sines and cosines. Two paths:
+ *  - |q| <= HX_TRIG_DIRECT (just past pi: every revolute joint within its range): one polynomial each,
+ *    sin q = q + q^3 P(q^2), cos q = 1 + q^2 Q(q^2), with no argument reduction and no quadrant
+ *    fix-up, so the joint angle reaches the kernel through ~6 dependent multiply-adds. P and Q are
+ *    near-minimax on [-pi, pi] (fitted by c_runtime/tools/fit_sincos.py; truncation 3e-18 / 2e-19 in
+ *    double, 1.5e-9 / 1.2e-10 in float), evaluated by Estrin's scheme;
+ *  - otherwise Cody-Waite reduction to |r| <= pi/4 (pi/2 in two parts) and Taylor polynomials, libm
+ *    past HX_TRIG_LIMIT (1e5 rad in double, 1e3 in float).
+ * tests/test_runtime_trig.py measures both against libm.
+ */
+#define HX_TRIG_DIRECT ((hx_real)3.1416)
 #if HX_REAL_IS_FLOAT
 #define HX_TRIG_LIMIT 1e3f
 #define HX_TRIG_MAGIC 12582912.0f          /* 1.5 * 2^23: adding and subtracting it rounds to an integer */
@@ -73,7 +93,13 @@ static inline int hx_rt_chol3(const hx_real *A, hx_real shift, hx_real min_pivot
 #define HX_PIO2_LO 4.8382679e-04f
 #define HX_LIBM_SIN sinf
 #define HX_LIBM_COS cosf
-/* (-1)^n / (2n+1)! and (-1)^n / (2n)!, n = 1..5: truncation below 2e-9 on |r| <= pi/4 */
+/* direct path, |q| <= HX_TRIG_DIRECT (zero-padded to the 8 terms of hx_rt_poly8) */
+static const hx_real hx_rt_direct_sin_c[8] = {-1.66666657e-1f, 8.33331781e-3f, -1.98403813e-4f, 2.75329241e-6f,
+                                              -2.47031305e-8f, 1.35285016e-10f, 0, 0};
+static const hx_real hx_rt_direct_cos_c[8] = {-4.99999999e-1f, 4.1666664e-2f, -1.38888657e-3f, 2.48006211e-5f,
+                                              -2.75357083e-7f, 2.06097683e-9f, -9.73931452e-12f, 0};
+#define hx_rt_direct_poly hx_rt_poly8
+/* reduced path: (-1)^n / (2n+1)! and (-1)^n / (2n)!, n = 1..5: truncation below 2e-9 on |r| <= pi/4 */
 static const hx_real hx_rt_sin_c[8] = {-1.6666667e-01f, 8.3333333e-03f, -1.9841270e-04f, 2.7557319e-06f, -2.5052108e-08f, 0, 0, 0};
 static const hx_real hx_rt_cos_c[8] = {-5.0e-01f, 4.1666667e-02f, -1.3888889e-03f, 2.4801587e-05f, -2.7557319e-07f, 0, 0, 0};
 #else
@@ -84,7 +110,17 @@ static const hx_real hx_rt_cos_c[8] = {-5.0e-01f, 4.1666667e-02f, -1.3888889e-03
 #define HX_PIO2_LO 6.077100506506192e-11
 #define HX_LIBM_SIN sin
 #define HX_LIBM_COS cos
-/* (-1)^n / (2n+1)! and (-1)^n / (2n)!, n = 1..8: truncation below 1e-18 on |r| <= pi/4 */
+/* direct path, |q| <= HX_TRIG_DIRECT (zero-padded to the 12 terms of hx_rt_poly12) */
+static const hx_real hx_rt_direct_sin_c[12] = {
+    -1.666666666666666e-1, 8.3333333333330888e-3, -1.9841269841234741e-4, 2.7557319221376074e-6,
+    -2.5052108270682196e-8, 1.605904065249222e-10, -7.6471063971825627e-13, 2.810787919880594e-15,
+    -8.1716456866748144e-18, 1.7518402429646381e-20, 0, 0};
+static const hx_real hx_rt_direct_cos_c[12] = {
+    -5.0e-1, 4.166666666666665e-2, -1.3888888888888539e-3, 2.4801587301551674e-5,
+    -2.7557319221875237e-7, 2.0876756909214798e-9, -1.1470743676483713e-11, 4.7794460931272545e-14,
+    -1.5615853341565276e-16, 4.0874422051277411e-19, -7.9937014550000128e-22, 0};
+#define hx_rt_direct_poly hx_rt_poly12
+/* reduced path: (-1)^n / (2n+1)! and (-1)^n / (2n)!, n = 1..8: truncation below 1e-18 on |r| <= pi/4 */
 static const hx_real hx_rt_sin_c[8] = {-1.6666666666666666e-01, 8.333333333333333e-03, -1.984126984126984e-04,
                                        2.7557319223985893e-06, -2.505210838544172e-08, 1.6059043836821613e-10,
                                        -7.647163731819816e-13, 2.8114572543455206e-15};
@@ -99,13 +135,16 @@ static inline hx_real hx_rt_poly8(const hx_real *c, hx_real x) {
   return ((c[0] + c[1] * x) + x2 * (c[2] + c[3] * x)) + x4 * ((c[4] + c[5] * x) + x2 * (c[6] + c[7] * x));
 }
 
-/*
- * cs[i] = cos(q[i]) and cs[n + i] = sin(q[i]) for i < n, evaluated once per joint and shared by every
- * kernel a call needs. q = k pi/2 + r with |r| <= pi/4 (Cody-Waite reduction, pi/2 in two parts),
- * then Taylor polynomials in r^2 whose truncation error is below the rounding of hx_real; libm for
- * |q| >= HX_TRIG_LIMIT (1e5 rad in double, 1e3 in float).
- */
-static inline void hx_rt_sincos(const hx_real *q, int n, hx_real *cs) {
+#if !HX_REAL_IS_FLOAT
+/* c[0] + ... + c[11] x^11 by Estrin's scheme (depth 4). */
+static inline hx_real hx_rt_poly12(const hx_real *c, hx_real x) {
+  const hx_real x4 = (x * x) * (x * x);
+  return hx_rt_poly8(c, x) + (x4 * x4) * ((c[8] + c[9] * x) + (x * x) * (c[10] + c[11] * x));
+}
+#endif
+
+/* The reduced path of hx_rt_sincos for all n joints (called only when some |q| > HX_TRIG_DIRECT). */
+static inline void hx_rt_sincos_reduced(const hx_real *q, int n, hx_real *cs) {
   /* Blocks of 8 joints, two passes each: the polynomial pass is branch-free so that the compiler can
    * vectorise it across joints; the quadrant fix-up and the rare libm fallback follow. */
   hx_real k[8], s[8], c[8];
@@ -137,20 +176,20 @@ static inline void hx_rt_sincos(const hx_real *q, int n, hx_real *cs) {
   }
 }
 
-/* hx_rt_sincos for joints first .. first+count-1 only, in the same layout (cos then sin of all n joints);
- * the other joints get cos = 1, sin = 0, which the kernel does not read. count <= HX_LEG_DOF. */
-static inline void hx_rt_sincos_range(const hx_real *q, int n, int first, int count, hx_real *cs) {
-  hx_real part[2 * HX_LEG_DOF];
-  int i;
-  hx_rt_sincos(q + first, count, part);
+/*
+ * cs[i] = cos(q[i]) and cs[n + i] = sin(q[i]) for i < n, evaluated once per joint and shared by every
+ * kernel a call needs. The direct path is branch-free across joints; one well-predicted branch sends
+ * the whole call to the reduced path if any joint is past HX_TRIG_DIRECT (or NaN).
+ */
+static HX_RT_HOT_INLINE void hx_rt_sincos(const hx_real *q, int n, hx_real *cs) {
+  int i, far = 0;
   for (i = 0; i < n; ++i) {
-    cs[i] = 1;
-    cs[n + i] = 0;
+    const hx_real x = q[i], u = x * x;
+    cs[n + i] = x + (x * u) * hx_rt_direct_poly(hx_rt_direct_sin_c, u);
+    cs[i] = 1 + u * hx_rt_direct_poly(hx_rt_direct_cos_c, u);
+    far |= !(hx_fabs(x) <= HX_TRIG_DIRECT);
   }
-  for (i = 0; i < count; ++i) {
-    cs[first + i] = part[i];
-    cs[n + first + i] = part[count + i];
-  }
+  if (far) hx_rt_sincos_reduced(q, n, cs);
 }
 
 #ifdef __cplusplus

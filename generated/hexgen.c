@@ -108,16 +108,15 @@ static void hx_to_mount(const hx_mount_t *m, const hx_real *v, hx_real *out, int
   for (i = 0; i < 3; ++i) out[i] = m->R[i] * d[0] + m->R[3 + i] * d[1] + m->R[6 + i] * d[2];
 }
 
-/* Common entry checks: validate the leg index and every input; on failure zero the outputs. */
-static int hx_enter(int leg, const hx_real *const *in, const int *in_sizes, int n_in, hx_real *out, int n_out) {
-  int i, status = HX_OK;
-  if (out == NULL) return HX_ERR_NULL;
-  if (leg < 0 || leg >= HX_NUM_LEGS) status = HX_ERR_LEG_INDEX;
-  for (i = 0; i < n_in && status == HX_OK; ++i) {
-    if (in[i] == NULL) status = HX_ERR_NULL;
-    else if (!hx_rt_all_finite(in[i], in_sizes[i])) status = HX_ERR_NONFINITE_INPUT;
-  }
-  if (status != HX_OK) hx_rt_zero(out, n_out);
+/* Status of the first entry checks: the leg index, then any NULL input. */
+static int hx_entry_status(int leg, int any_null) {
+  if (leg < 0 || leg >= HX_NUM_LEGS) return HX_ERR_LEG_INDEX;
+  return any_null ? HX_ERR_NULL : HX_OK;
+}
+
+/* Zero the n_out outputs and return status (a failed call leaves no partial result). */
+static int hx_fail(hx_real *out, int n_out, int status) {
+  hx_rt_zero(out, n_out);
   return status;
 }
 
@@ -130,19 +129,21 @@ static int hx_leave(hx_real *out, int n_out) {
 
 int hx_leg_fk(int leg, const hx_real q[HX_LEG_DOF], hx_real p[3]) {
   const hx_real *in[1];
-  static const int sizes[1] = {HX_LEG_DOF};
   hx_real pm[3];
   hx_real cs[2 * HX_LEG_DOF];
   hx_real *res[1];
   int status;
-  in[0] = q;
-  if ((status = hx_enter(leg, in, sizes, 1, p, 3)) != HX_OK) return status;
+  if (p == NULL) return HX_ERR_NULL;
+  if ((status = hx_entry_status(leg, q == NULL)) == HX_OK &&
+      !(hx_rt_all_finite(q, HX_LEG_DOF)))
+    status = HX_ERR_NONFINITE_INPUT;
+  if (status != HX_OK) return hx_fail(p, 3, status);
   hx_rt_sincos(q, HX_LEG_DOF, cs); /* one shared sincos per joint */
   in[0] = cs;
   res[0] = pm;
   (void)hx_kernel_fk(hx_mounts[leg].model, in, res);
   hx_to_body(&hx_mounts[leg], pm, p, 1);
-  return hx_leave(p, 3);
+  return HX_OK; /* bounded: a polynomial of the joints' cos/sin with finite coefficients cannot overflow */
 }
 
 /* Rotate a row-major 3 x HX_LEG_DOF matrix of column vectors from the mount frame to the body frame. */
@@ -180,29 +181,25 @@ static void hx_leg_model_unchecked(int leg, const hx_real *q, const hx_real *qd,
 
 int hx_leg_model(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_LEG_DOF], const hx_real g[3],
                  hx_leg_model_t *out) {
-  const hx_real *in[3];
-  static const int sizes[3] = {HX_LEG_DOF, HX_LEG_DOF, 3};
   int status;
-  if (out == NULL) return HX_ERR_NULL;
-  in[0] = q;
-  in[1] = qd;
-  in[2] = g;
-  if ((status = hx_enter(leg, in, sizes, 3, (hx_real *)out, (int)(sizeof *out / sizeof(hx_real)))) != HX_OK) return status;
+  if ((hx_real *)out == NULL) return HX_ERR_NULL;
+  if ((status = hx_entry_status(leg, q == NULL || qd == NULL || g == NULL)) == HX_OK &&
+      !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF) & hx_rt_all_finite(g, 3)))
+    status = HX_ERR_NONFINITE_INPUT;
+  if (status != HX_OK) return hx_fail((hx_real *)out, (int)(sizeof *out / sizeof(hx_real)), status);
   hx_leg_model_unchecked(leg, q, qd, g, out);
   return hx_leave((hx_real *)out, (int)(sizeof *out / sizeof(hx_real)));
 }
 
 int hx_robot_model(const hx_real q[HX_NUM_JOINTS], const hx_real qd[HX_NUM_JOINTS], const hx_real g[3],
                    hx_leg_model_t out[HX_NUM_LEGS]) {
-  const hx_real *in[3];
-  static const int sizes[3] = {HX_NUM_JOINTS, HX_NUM_JOINTS, 3};
   const int n_out = (int)(HX_NUM_LEGS * sizeof *out / sizeof(hx_real));
   int status, leg;
-  if (out == NULL) return HX_ERR_NULL;
-  in[0] = q;
-  in[1] = qd;
-  in[2] = g;
-  if ((status = hx_enter(0, in, sizes, 3, (hx_real *)out, n_out)) != HX_OK) return status;
+  if ((hx_real *)out == NULL) return HX_ERR_NULL;
+  if ((status = hx_entry_status(0, q == NULL || qd == NULL || g == NULL)) == HX_OK &&
+      !(hx_rt_all_finite(q, HX_NUM_JOINTS) & hx_rt_all_finite(qd, HX_NUM_JOINTS) & hx_rt_all_finite(g, 3)))
+    status = HX_ERR_NONFINITE_INPUT;
+  if (status != HX_OK) return hx_fail((hx_real *)out, n_out, status);
   for (leg = 0; leg < HX_NUM_LEGS; ++leg) {
     hx_leg_model_unchecked(leg, q + leg * HX_LEG_DOF, qd + leg * HX_LEG_DOF, g, &out[leg]);
   }
@@ -211,31 +208,35 @@ int hx_robot_model(const hx_real q[HX_NUM_JOINTS], const hx_real qd[HX_NUM_JOINT
 
 int hx_leg_jacobian(int leg, const hx_real q[HX_LEG_DOF], hx_real J[3 * HX_LEG_DOF]) {
   const hx_real *in[1];
-  static const int sizes[1] = {HX_LEG_DOF};
   hx_real Jm[3 * HX_LEG_DOF];
   hx_real cs[2 * HX_LEG_DOF];
   hx_real *res[1];
   int status;
-  in[0] = q;
-  if ((status = hx_enter(leg, in, sizes, 1, J, 3 * HX_LEG_DOF)) != HX_OK) return status;
+  if (J == NULL) return HX_ERR_NULL;
+  if ((status = hx_entry_status(leg, q == NULL)) == HX_OK &&
+      !(hx_rt_all_finite(q, HX_LEG_DOF)))
+    status = HX_ERR_NONFINITE_INPUT;
+  if (status != HX_OK) return hx_fail(J, 3 * HX_LEG_DOF, status);
   hx_rt_sincos(q, HX_LEG_DOF, cs); /* one shared sincos per joint */
   in[0] = cs;
   res[0] = Jm;
   (void)hx_kernel_jacobian(hx_mounts[leg].model, in, res);
   hx_columns_to_body(&hx_mounts[leg], Jm, J);
-  return hx_leave(J, 3 * HX_LEG_DOF);
+  return HX_OK; /* bounded: a polynomial of the joints' cos/sin with finite coefficients cannot overflow */
 }
 
 int hx_leg_jdot_qd(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_LEG_DOF], hx_real a[3]) {
   const hx_real *in[2];
-  static const int sizes[2] = {HX_LEG_DOF, HX_LEG_DOF};
   hx_real am[3];
   hx_real cs[2 * HX_LEG_DOF];
   hx_real *res[1];
   int status;
-  in[0] = q;
   in[1] = qd;
-  if ((status = hx_enter(leg, in, sizes, 2, a, 3)) != HX_OK) return status;
+  if (a == NULL) return HX_ERR_NULL;
+  if ((status = hx_entry_status(leg, q == NULL || qd == NULL)) == HX_OK &&
+      !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF)))
+    status = HX_ERR_NONFINITE_INPUT;
+  if (status != HX_OK) return hx_fail(a, 3, status);
   hx_rt_sincos(q, HX_LEG_DOF, cs); /* one shared sincos per joint */
   in[0] = cs;
   res[0] = am;
@@ -246,29 +247,33 @@ int hx_leg_jdot_qd(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_LEG
 
 int hx_leg_mass_matrix(int leg, const hx_real q[HX_LEG_DOF], hx_real M[HX_LEG_DOF * HX_LEG_DOF]) {
   const hx_real *in[1];
-  static const int sizes[1] = {HX_LEG_DOF};
   hx_real cs[2 * HX_LEG_DOF];
   hx_real *res[1];
   int status;
-  in[0] = q;
-  if ((status = hx_enter(leg, in, sizes, 1, M, HX_LEG_DOF * HX_LEG_DOF)) != HX_OK) return status;
-  hx_rt_sincos_range(q, HX_LEG_DOF, 1, 2, cs); /* only joints 2..3: the kernel reads no other */
+  if (M == NULL) return HX_ERR_NULL;
+  if ((status = hx_entry_status(leg, q == NULL)) == HX_OK &&
+      !(hx_rt_all_finite(q, HX_LEG_DOF)))
+    status = HX_ERR_NONFINITE_INPUT;
+  if (status != HX_OK) return hx_fail(M, HX_LEG_DOF * HX_LEG_DOF, status);
+  hx_rt_sincos(q, HX_LEG_DOF, cs); /* one shared sincos per joint */
   in[0] = cs;
   res[0] = M;
   (void)hx_kernel_mass_matrix(hx_mounts[leg].model, in, res);
-  return hx_leave(M, HX_LEG_DOF * HX_LEG_DOF);
+  return HX_OK; /* bounded: a polynomial of the joints' cos/sin with finite coefficients cannot overflow */
 }
 
 int hx_leg_kinetic_energy(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_LEG_DOF], hx_real *T) {
   const hx_real *in[2];
-  static const int sizes[2] = {HX_LEG_DOF, HX_LEG_DOF};
   hx_real cs[2 * HX_LEG_DOF];
   hx_real *res[1];
   int status;
-  in[0] = q;
   in[1] = qd;
-  if ((status = hx_enter(leg, in, sizes, 2, T, 1)) != HX_OK) return status;
-  hx_rt_sincos_range(q, HX_LEG_DOF, 1, 2, cs); /* only joints 2..3: the kernel reads no other */
+  if (T == NULL) return HX_ERR_NULL;
+  if ((status = hx_entry_status(leg, q == NULL || qd == NULL)) == HX_OK &&
+      !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF)))
+    status = HX_ERR_NONFINITE_INPUT;
+  if (status != HX_OK) return hx_fail(T, 1, status);
+  hx_rt_sincos(q, HX_LEG_DOF, cs); /* one shared sincos per joint */
   in[0] = cs;
   res[0] = T;
   (void)hx_kernel_kinetic_energy(hx_mounts[leg].model, in, res);
@@ -278,15 +283,16 @@ int hx_leg_kinetic_energy(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd
 int hx_leg_bias(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_LEG_DOF], const hx_real g[3],
                 hx_real h[HX_LEG_DOF]) {
   const hx_real *in[3];
-  static const int sizes[3] = {HX_LEG_DOF, HX_LEG_DOF, 3};
   hx_real gm[3];
   hx_real cs[2 * HX_LEG_DOF];
   hx_real *res[1];
   int status;
-  in[0] = q;
   in[1] = qd;
-  in[2] = g;
-  if ((status = hx_enter(leg, in, sizes, 3, h, HX_LEG_DOF)) != HX_OK) return status;
+  if (h == NULL) return HX_ERR_NULL;
+  if ((status = hx_entry_status(leg, q == NULL || qd == NULL || g == NULL)) == HX_OK &&
+      !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF) & hx_rt_all_finite(g, 3)))
+    status = HX_ERR_NONFINITE_INPUT;
+  if (status != HX_OK) return hx_fail(h, HX_LEG_DOF, status);
   hx_rt_sincos(q, HX_LEG_DOF, cs); /* one shared sincos per joint */
   in[0] = cs;
   hx_to_mount(&hx_mounts[leg], g, gm, 0);
@@ -300,17 +306,17 @@ int hx_leg_inverse_dynamics(int leg, const hx_real q[HX_LEG_DOF], const hx_real 
                             const hx_real qdd[HX_LEG_DOF], const hx_real g[3], const hx_real f[3],
                             hx_real tau[HX_LEG_DOF]) {
   const hx_real *in[5];
-  static const int sizes[5] = {HX_LEG_DOF, HX_LEG_DOF, HX_LEG_DOF, 3, 3};
   hx_real gm[3], fm[3];
   hx_real cs[2 * HX_LEG_DOF];
   hx_real *res[1];
   int status;
-  in[0] = q;
   in[1] = qd;
   in[2] = qdd;
-  in[3] = g;
-  in[4] = f;
-  if ((status = hx_enter(leg, in, sizes, 5, tau, HX_LEG_DOF)) != HX_OK) return status;
+  if (tau == NULL) return HX_ERR_NULL;
+  if ((status = hx_entry_status(leg, q == NULL || qd == NULL || qdd == NULL || g == NULL || f == NULL)) == HX_OK &&
+      !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF) & hx_rt_all_finite(qdd, HX_LEG_DOF) & hx_rt_all_finite(g, 3) & hx_rt_all_finite(f, 3)))
+    status = HX_ERR_NONFINITE_INPUT;
+  if (status != HX_OK) return hx_fail(tau, HX_LEG_DOF, status);
   hx_rt_sincos(q, HX_LEG_DOF, cs); /* one shared sincos per joint */
   in[0] = cs;
   hx_to_mount(&hx_mounts[leg], g, gm, 0);
@@ -326,17 +332,17 @@ int hx_leg_forward_dynamics(int leg, const hx_real q[HX_LEG_DOF], const hx_real 
                             const hx_real tau[HX_LEG_DOF], const hx_real g[3], const hx_real f[3],
                             hx_real qdd[HX_LEG_DOF]) {
   const hx_real *in[5];
-  static const int sizes[5] = {HX_LEG_DOF, HX_LEG_DOF, HX_LEG_DOF, 3, 3};
   hx_real gm[3], fm[3], pivots[HX_LEG_DOF];
   hx_real cs[2 * HX_LEG_DOF];
   hx_real *res[2];
   int status, i;
-  in[0] = q;
   in[1] = qd;
   in[2] = tau;
-  in[3] = g;
-  in[4] = f;
-  if ((status = hx_enter(leg, in, sizes, 5, qdd, HX_LEG_DOF)) != HX_OK) return status;
+  if (qdd == NULL) return HX_ERR_NULL;
+  if ((status = hx_entry_status(leg, q == NULL || qd == NULL || tau == NULL || g == NULL || f == NULL)) == HX_OK &&
+      !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF) & hx_rt_all_finite(tau, HX_LEG_DOF) & hx_rt_all_finite(g, 3) & hx_rt_all_finite(f, 3)))
+    status = HX_ERR_NONFINITE_INPUT;
+  if (status != HX_OK) return hx_fail(qdd, HX_LEG_DOF, status);
   hx_rt_sincos(q, HX_LEG_DOF, cs); /* one shared sincos per joint */
   in[0] = cs;
   hx_to_mount(&hx_mounts[leg], g, gm, 0);
@@ -358,12 +364,14 @@ int hx_leg_forward_dynamics(int leg, const hx_real q[HX_LEG_DOF], const hx_real 
 
 int hx_leg_ik(int leg, const hx_real p[3], hx_real q[HX_LEG_DOF]) {
   const hx_real *in[1];
-  static const int sizes[1] = {3};
   hx_real pm[3], reach[2];
   hx_real *res[2];
   int status;
-  in[0] = p;
-  if ((status = hx_enter(leg, in, sizes, 1, q, HX_LEG_DOF)) != HX_OK) return status;
+  if (q == NULL) return HX_ERR_NULL;
+  if ((status = hx_entry_status(leg, p == NULL)) == HX_OK &&
+      !(hx_rt_all_finite(p, 3)))
+    status = HX_ERR_NONFINITE_INPUT;
+  if (status != HX_OK) return hx_fail(q, HX_LEG_DOF, status);
   hx_to_mount(&hx_mounts[leg], p, pm, 1);
   in[0] = pm;
   res[0] = q;
@@ -384,11 +392,9 @@ int hx_robot_inverse_dynamics(const hx_real q[HX_NUM_JOINTS], const hx_real qd[H
                               const hx_real g[3], const hx_real omega[3], const hx_real domega[3],
                               const hx_real accel[3], hx_real tau[HX_NUM_JOINTS], hx_real wrench[6]) {
   const hx_real *in[8];
-  static const int sizes[8] = {HX_NUM_JOINTS, HX_NUM_JOINTS, HX_NUM_JOINTS, 3 * HX_NUM_LEGS, 3, 3, 3, 3};
   hx_real cs[2 * HX_NUM_JOINTS];
   hx_real *res[2];
   int status;
-  in[0] = q;
   in[1] = qd;
   in[2] = qdd;
   in[3] = f;
@@ -398,7 +404,11 @@ int hx_robot_inverse_dynamics(const hx_real q[HX_NUM_JOINTS], const hx_real qd[H
   in[7] = accel;
   if (wrench == NULL) return HX_ERR_NULL;
   hx_rt_zero(wrench, 6);
-  if ((status = hx_enter(0, in, sizes, 8, tau, HX_NUM_JOINTS)) != HX_OK) return status;
+  if (tau == NULL) return HX_ERR_NULL;
+  if ((status = hx_entry_status(0, q == NULL || qd == NULL || qdd == NULL || f == NULL || g == NULL || omega == NULL || domega == NULL || accel == NULL)) == HX_OK &&
+      !(hx_rt_all_finite(q, HX_NUM_JOINTS) & hx_rt_all_finite(qd, HX_NUM_JOINTS) & hx_rt_all_finite(qdd, HX_NUM_JOINTS) & hx_rt_all_finite(f, 3 * HX_NUM_LEGS) & hx_rt_all_finite(g, 3) & hx_rt_all_finite(omega, 3) & hx_rt_all_finite(domega, 3) & hx_rt_all_finite(accel, 3)))
+    status = HX_ERR_NONFINITE_INPUT;
+  if (status != HX_OK) return hx_fail(tau, HX_NUM_JOINTS, status);
   hx_rt_sincos(q, HX_NUM_JOINTS, cs);
   in[0] = cs;
   res[0] = tau;

@@ -22,15 +22,15 @@ extern "C" {
 
 int hxk_paper_leg_fk(const hx_real **arg, hx_real **res);  /* 23 ops */
 int hxk_paper_leg_jacobian(const hx_real **arg, hx_real **res);  /* 42 ops */
-int hxk_paper_leg_jdot_qd(const hx_real **arg, hx_real **res);  /* 83 ops */
+int hxk_paper_leg_jdot_qd(const hx_real **arg, hx_real **res);  /* 84 ops */
 int hxk_paper_leg_mass_matrix(const hx_real **arg, hx_real **res);  /* 31 ops */
 int hxk_paper_leg_kinetic_energy(const hx_real **arg, hx_real **res);  /* 53 ops */
-int hxk_paper_leg_bias(const hx_real **arg, hx_real **res);  /* 116 ops */
-int hxk_paper_leg_inverse_dynamics(const hx_real **arg, hx_real **res);  /* 178 ops */
-int hxk_paper_leg_forward_dynamics(const hx_real **arg, hx_real **res);  /* 196 ops */
-int hxk_paper_leg_model(const hx_real **arg, hx_real **res);  /* 226 ops */
+int hxk_paper_leg_bias(const hx_real **arg, hx_real **res);  /* 117 ops */
+int hxk_paper_leg_inverse_dynamics(const hx_real **arg, hx_real **res);  /* 179 ops */
+int hxk_paper_leg_forward_dynamics(const hx_real **arg, hx_real **res);  /* 197 ops */
+int hxk_paper_leg_model(const hx_real **arg, hx_real **res);  /* 227 ops */
 int hxk_paper_leg_ik(const hx_real **arg, hx_real **res);  /* 37 ops */
-int hxk_robot_inverse_dynamics(const hx_real **arg, hx_real **res);  /* 2108 ops */
+int hxk_robot_inverse_dynamics(const hx_real **arg, hx_real **res);  /* 2116 ops */
 
 #ifdef __cplusplus
 }

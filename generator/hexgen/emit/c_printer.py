@@ -52,6 +52,16 @@ def op_count(f: ca.Function) -> OpCount:
     return OpCount(**counts)
 
 
+_POLYNOMIAL_OPS = ("OP_INPUT", "OP_OUTPUT", "OP_CONST", "OP_ADD", "OP_SUB", "OP_MUL", "OP_TWICE", "OP_SQ", "OP_NEG")
+
+
+def is_polynomial(f: ca.Function) -> bool:
+    """True when every instruction of ``f`` is an input, output, constant, +, -, * or negation: its
+    outputs are then polynomials of its inputs with finite coefficients (no division, root or libm)."""
+    allowed = {getattr(ca, op) for op in _POLYNOMIAL_OPS}
+    return all(f.instruction_id(k) in allowed for k in range(f.n_instructions()))
+
+
 _ARG = re.compile(r"arg\[(\d+)\]\? arg\[\1\]\[(\d+)\] : 0")
 _RES = re.compile(r"if \(res\[(\d+)\]!=0\) res\[\1\]\[(\d+)\]=")
 

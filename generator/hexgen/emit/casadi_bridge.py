@@ -16,6 +16,9 @@ class _Converter:
     def __init__(self, definitions: dict, env: dict):
         self.definitions = definitions
         self.memo: dict = dict(env)
+        # SX node (element_hash) -> (levels of dependent operations behind it, the node); holding the
+        # node keeps it alive, so that a hash is never reused by a later node within one conversion
+        self.depth: dict = {}
 
     def __call__(self, expr):
         stack = [expr]
@@ -63,21 +66,13 @@ class _Converter:
         if e.is_Number or isinstance(e, sp.NumberSymbol):
             return ca.SX(float(e))
         if e.is_Add:
-            acc = kids[0]
-            for k in kids[1:]:
-                acc = acc + k
-            return acc
+            return self._balanced(kids, lambda a, b: a + b)
         if e.is_Mul:
-            num, den = None, None
+            num, den = [], []
             for (_, exp), k in zip(self._mul_factors(e), kids):
-                power = _int_power(k, abs(exp))
-                if exp > 0:
-                    num = power if num is None else num * power
-                else:
-                    den = power if den is None else den * power
-            if num is None:
-                num = ca.SX(1.0)
-            return num if den is None else num / den
+                (num if exp > 0 else den).append(_int_power(k, abs(exp)))
+            top = self._balanced(num, lambda a, b: a * b) if num else ca.SX(1.0)
+            return top if not den else top / self._balanced(den, lambda a, b: a * b)
         if e.is_Pow:
             x, p = kids[0], e.exp
             if p.is_Integer:
@@ -92,6 +87,34 @@ class _Converter:
         if fn is None:
             raise NotImplementedError(f"no CasADi counterpart for {type(e).__name__} in {e}")
         return fn(*kids)
+
+
+    def _levels(self, x) -> int:
+        """Operations on the longest path from an input to x (inputs and constants: 0)."""
+        known = self.depth.get(x.element_hash())
+        if known is not None:
+            return known[0]
+        if x.is_leaf():
+            return 0
+        levels = 1 + max(self._levels(x.dep(i)) for i in range(x.n_dep()))
+        self.depth[x.element_hash()] = (levels, x)
+        return levels
+
+    def _balanced(self, terms, combine):
+        """Combine the terms of an associative sum or product two at a time, always the two that are
+        ready first (fewest levels of operations behind them): the result has the least depth, so the
+        emitted C's critical path is ~log2(n) operations long instead of the n - 1 of a left fold.
+        Ties keep the order SymPy gives (deterministic output)."""
+        queue = [(self._levels(t), i, t) for i, t in enumerate(terms)]
+        serial = len(queue)
+        while len(queue) > 1:
+            queue.sort(key=lambda item: (item[0], item[1]))
+            (da, _, a), (db, _, b) = queue[0], queue[1]
+            node = combine(a, b)
+            self.depth[node.element_hash()] = (1 + max(da, db), node)
+            queue = queue[2:] + [(1 + max(da, db), serial, node)]
+            serial += 1
+        return queue[0][2]
 
 
 def _int_power(x, n: int):

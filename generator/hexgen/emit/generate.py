@@ -9,7 +9,7 @@ from typing import Callable
 from ..description.model import Robot
 from ..symbolic.functions import SymbolicFunction, leg_model_functions, robot_function
 from ..symbolic.ik import supports_analytic_ik
-from .c_printer import kernel_body, op_count
+from .c_printer import is_polynomial, kernel_body, op_count
 from .casadi_bridge import to_casadi
 from .render import KernelSpec, PortSpec, render_files, template_context
 
@@ -22,17 +22,11 @@ class GenerationResult:
     seconds_emit: float
 
 
-def _joints_used(f, fn: SymbolicFunction) -> tuple[int, ...]:
-    """Joints whose (cos, sin) entries of the "cs" input any output depends on (structurally)."""
-    if not fn.inputs or fn.inputs[0].name != "cs":
-        return ()
-    n = len(fn.inputs[0].entries) // 2
-    used = set()
-    for k in range(f.n_out()):
-        sp = f.jac_sparsity(k, 0)
-        col = sp.colind()
-        used |= {c % n for c in range(sp.size2()) if col[c + 1] > col[c]}
-    return tuple(sorted(used))
+def _bounded(f, fn: SymbolicFunction) -> bool:
+    """True when the kernel's outputs cannot overflow: its only input is the joints' (cos, sin), every
+    entry of which the wrapper computes within [-1 - 1e-15, 1 + 1e-15], and it is a polynomial of them
+    with finite coefficients (e.g. FK, Jacobian, mass matrix). Its wrapper needs no output check."""
+    return [p.name for p in fn.inputs] == ["cs"] and is_polynomial(f)
 
 
 def _spec(fn: SymbolicFunction, c_name: str, model: str | None, real: str) -> KernelSpec:
@@ -40,7 +34,7 @@ def _spec(fn: SymbolicFunction, c_name: str, model: str | None, real: str) -> Ke
     return KernelSpec(c_name, fn.name, fn.doc, model,
                       tuple(PortSpec(p.name, len(p.entries), p.doc) for p in fn.inputs),
                       tuple(PortSpec(p.name, len(p.entries), p.doc) for p in fn.outputs),
-                      op_count(f), kernel_body(f, real), _joints_used(f, fn))
+                      op_count(f), kernel_body(f, real), _bounded(f, fn))
 
 
 def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, precision: str = "double") -> GenerationResult:

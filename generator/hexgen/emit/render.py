@@ -56,7 +56,7 @@ class KernelSpec:
     outputs: tuple[PortSpec, ...]
     ops: OpCount
     body: str
-    joints_used: tuple[int, ...] = ()   # joints whose cos/sin the kernel reads (leg kernels with a "cs" input)
+    bounded: bool = False   # a polynomial of the joints' cos/sin only: finite for every finite input
 
 
 def c_literal(x: float, real: str = "double") -> str:
@@ -128,7 +128,7 @@ def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: li
                   "num_legs": robot.num_legs, "leg_dof": robot.leg_dof, "legs": legs, "ik_branches": branches},
         "models": models,
         "kernel_kinds": KERNEL_ORDER,
-        "sincos_range": _sincos_ranges(robot, kernels),
+        "bounded": _bounded_kinds(kernels),
         "facets": facets,
         "kernels": kernels,
         "robot_kernel": next(k for k in kernels if k.kind == "robot_inverse_dynamics"),
@@ -138,14 +138,11 @@ def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: li
     }
 
 
-def _sincos_ranges(robot: Robot, kernels: list[KernelSpec]) -> dict[str, tuple[int, int]]:
-    """Per leg-kernel kind, (first joint, count): the contiguous range of joints whose sine and cosine
-    some model's kernel of that kind reads (e.g. the mass matrix does not depend on the first joint)."""
-    out = {}
-    for kind in KERNEL_ORDER:
-        used = {j for k in kernels if k.kind == kind and k.model is not None for j in k.joints_used}
-        out[kind] = (min(used), max(used) - min(used) + 1) if used else (0, robot.leg_dof)
-    return out
+def _bounded_kinds(kernels: list[KernelSpec]) -> dict[str, bool]:
+    """Per leg-kernel kind: True when every model's kernel of that kind is bounded (KernelSpec.bounded),
+    so that the wrapper may skip its output check."""
+    return {kind: all(k.bounded for k in kernels if k.kind == kind and k.model is not None)
+            for kind in KERNEL_ORDER}
 
 
 def _template_env() -> jinja2.Environment:
