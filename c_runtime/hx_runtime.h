@@ -47,6 +47,26 @@ static inline int hx_rt_all_finite(const hx_real *v, int n) {
   return !bad;
 }
 
+/* The bit pattern of 2^e for a normal power of two (-bias < e <= bias): a value v has |v| < 2^e
+ * exactly when its pattern without the sign bit is below it (infinities and NaNs are above). */
+#if HX_REAL_IS_FLOAT
+#define HX_RT_POW2_BITS(e) ((hx_rt_bits)((e) + 127) << 23)
+#else
+#define HX_RT_POW2_BITS(e) ((hx_rt_bits)((e) + 1023) << 52)
+#endif
+
+/* 1 if all n values have magnitude below the power of two whose pattern is `limit`
+ * (HX_RT_POW2_BITS), hence are finite; else 0. Same bit-pattern test as hx_rt_all_finite. */
+static inline int hx_rt_all_below(const hx_real *v, int n, hx_rt_bits limit) {
+  int i, bad = 0;
+  for (i = 0; i < n; ++i) {
+    hx_rt_bits b;
+    memcpy(&b, &v[i], sizeof b);
+    bad |= (b & ~((hx_rt_bits)1 << (8 * sizeof b - 1))) >= limit;
+  }
+  return !bad;
+}
+
 /* Set n values to zero; NULL is allowed and ignored. */
 static inline void hx_rt_zero(hx_real *v, int n) {
   int i;

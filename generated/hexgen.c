@@ -134,10 +134,10 @@ int hx_leg_fk(int leg, const hx_real q[HX_LEG_DOF], hx_real p[3]) {
   hx_real *res[1];
   int status;
   if (p == NULL) return HX_ERR_NULL;
-  if ((status = hx_entry_status(leg, q == NULL)) == HX_OK &&
-      !(hx_rt_all_finite(q, HX_LEG_DOF)))
-    status = HX_ERR_NONFINITE_INPUT;
-  if (status != HX_OK) return hx_fail(p, 3, status);
+  if ((status = hx_entry_status(leg, q == NULL)) != HX_OK)
+    return hx_fail(p, 3, status);
+  if (!(hx_rt_all_finite(q, HX_LEG_DOF)))
+    return hx_fail(p, 3, HX_ERR_NONFINITE_INPUT);
   hx_rt_sincos(q, HX_LEG_DOF, cs); /* one shared sincos per joint */
   in[0] = cs;
   res[0] = pm;
@@ -182,28 +182,34 @@ static void hx_leg_model_unchecked(int leg, const hx_real *q, const hx_real *qd,
 int hx_leg_model(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_LEG_DOF], const hx_real g[3],
                  hx_leg_model_t *out) {
   int status;
+  int checked; /* 1 when some input is not below 2^506: the results are then checked */
   if ((hx_real *)out == NULL) return HX_ERR_NULL;
-  if ((status = hx_entry_status(leg, q == NULL || qd == NULL || g == NULL)) == HX_OK &&
-      !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF) & hx_rt_all_finite(g, 3)))
-    status = HX_ERR_NONFINITE_INPUT;
-  if (status != HX_OK) return hx_fail((hx_real *)out, (int)(sizeof *out / sizeof(hx_real)), status);
+  if ((status = hx_entry_status(leg, q == NULL || qd == NULL || g == NULL)) != HX_OK)
+    return hx_fail((hx_real *)out, (int)(sizeof *out / sizeof(hx_real)), status);
+  /* inputs below 2^506: the kernel provably stays finite (hexgen.emit.bounds), results unchecked */
+  checked = !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_below(qd, HX_LEG_DOF, HX_RT_POW2_BITS(506)) & hx_rt_all_below(g, 3, HX_RT_POW2_BITS(506)));
+  if (checked && !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF) & hx_rt_all_finite(g, 3)))
+    return hx_fail((hx_real *)out, (int)(sizeof *out / sizeof(hx_real)), HX_ERR_NONFINITE_INPUT);
   hx_leg_model_unchecked(leg, q, qd, g, out);
-  return hx_leave((hx_real *)out, (int)(sizeof *out / sizeof(hx_real)));
+  return checked ? hx_leave((hx_real *)out, (int)(sizeof *out / sizeof(hx_real))) : HX_OK;
 }
 
 int hx_robot_model(const hx_real q[HX_NUM_JOINTS], const hx_real qd[HX_NUM_JOINTS], const hx_real g[3],
                    hx_leg_model_t out[HX_NUM_LEGS]) {
   const int n_out = (int)(HX_NUM_LEGS * sizeof *out / sizeof(hx_real));
   int status, leg;
+  int checked; /* 1 when some input is not below 2^506: the results are then checked */
   if ((hx_real *)out == NULL) return HX_ERR_NULL;
-  if ((status = hx_entry_status(0, q == NULL || qd == NULL || g == NULL)) == HX_OK &&
-      !(hx_rt_all_finite(q, HX_NUM_JOINTS) & hx_rt_all_finite(qd, HX_NUM_JOINTS) & hx_rt_all_finite(g, 3)))
-    status = HX_ERR_NONFINITE_INPUT;
-  if (status != HX_OK) return hx_fail((hx_real *)out, n_out, status);
+  if ((status = hx_entry_status(0, q == NULL || qd == NULL || g == NULL)) != HX_OK)
+    return hx_fail((hx_real *)out, n_out, status);
+  /* inputs below 2^506: the kernel provably stays finite (hexgen.emit.bounds), results unchecked */
+  checked = !(hx_rt_all_finite(q, HX_NUM_JOINTS) & hx_rt_all_below(qd, HX_NUM_JOINTS, HX_RT_POW2_BITS(506)) & hx_rt_all_below(g, 3, HX_RT_POW2_BITS(506)));
+  if (checked && !(hx_rt_all_finite(q, HX_NUM_JOINTS) & hx_rt_all_finite(qd, HX_NUM_JOINTS) & hx_rt_all_finite(g, 3)))
+    return hx_fail((hx_real *)out, n_out, HX_ERR_NONFINITE_INPUT);
   for (leg = 0; leg < HX_NUM_LEGS; ++leg) {
     hx_leg_model_unchecked(leg, q + leg * HX_LEG_DOF, qd + leg * HX_LEG_DOF, g, &out[leg]);
   }
-  return hx_leave((hx_real *)out, n_out);
+  return checked ? hx_leave((hx_real *)out, n_out) : HX_OK;
 }
 
 int hx_leg_jacobian(int leg, const hx_real q[HX_LEG_DOF], hx_real J[3 * HX_LEG_DOF]) {
@@ -213,10 +219,10 @@ int hx_leg_jacobian(int leg, const hx_real q[HX_LEG_DOF], hx_real J[3 * HX_LEG_D
   hx_real *res[1];
   int status;
   if (J == NULL) return HX_ERR_NULL;
-  if ((status = hx_entry_status(leg, q == NULL)) == HX_OK &&
-      !(hx_rt_all_finite(q, HX_LEG_DOF)))
-    status = HX_ERR_NONFINITE_INPUT;
-  if (status != HX_OK) return hx_fail(J, 3 * HX_LEG_DOF, status);
+  if ((status = hx_entry_status(leg, q == NULL)) != HX_OK)
+    return hx_fail(J, 3 * HX_LEG_DOF, status);
+  if (!(hx_rt_all_finite(q, HX_LEG_DOF)))
+    return hx_fail(J, 3 * HX_LEG_DOF, HX_ERR_NONFINITE_INPUT);
   hx_rt_sincos(q, HX_LEG_DOF, cs); /* one shared sincos per joint */
   in[0] = cs;
   res[0] = Jm;
@@ -231,18 +237,21 @@ int hx_leg_jdot_qd(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_LEG
   hx_real cs[2 * HX_LEG_DOF];
   hx_real *res[1];
   int status;
+  int checked; /* 1 when some input is not below 2^506: the results are then checked */
   in[1] = qd;
   if (a == NULL) return HX_ERR_NULL;
-  if ((status = hx_entry_status(leg, q == NULL || qd == NULL)) == HX_OK &&
-      !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF)))
-    status = HX_ERR_NONFINITE_INPUT;
-  if (status != HX_OK) return hx_fail(a, 3, status);
+  if ((status = hx_entry_status(leg, q == NULL || qd == NULL)) != HX_OK)
+    return hx_fail(a, 3, status);
+  /* inputs below 2^506: the kernel provably stays finite (hexgen.emit.bounds), results unchecked */
+  checked = !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_below(qd, HX_LEG_DOF, HX_RT_POW2_BITS(506)));
+  if (checked && !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF)))
+    return hx_fail(a, 3, HX_ERR_NONFINITE_INPUT);
   hx_rt_sincos(q, HX_LEG_DOF, cs); /* one shared sincos per joint */
   in[0] = cs;
   res[0] = am;
   (void)hx_kernel_jdot_qd(hx_mounts[leg].model, in, res);
   hx_to_body(&hx_mounts[leg], am, a, 0);
-  return hx_leave(a, 3);
+  return checked ? hx_leave(a, 3) : HX_OK;
 }
 
 int hx_leg_mass_matrix(int leg, const hx_real q[HX_LEG_DOF], hx_real M[HX_LEG_DOF * HX_LEG_DOF]) {
@@ -251,10 +260,10 @@ int hx_leg_mass_matrix(int leg, const hx_real q[HX_LEG_DOF], hx_real M[HX_LEG_DO
   hx_real *res[1];
   int status;
   if (M == NULL) return HX_ERR_NULL;
-  if ((status = hx_entry_status(leg, q == NULL)) == HX_OK &&
-      !(hx_rt_all_finite(q, HX_LEG_DOF)))
-    status = HX_ERR_NONFINITE_INPUT;
-  if (status != HX_OK) return hx_fail(M, HX_LEG_DOF * HX_LEG_DOF, status);
+  if ((status = hx_entry_status(leg, q == NULL)) != HX_OK)
+    return hx_fail(M, HX_LEG_DOF * HX_LEG_DOF, status);
+  if (!(hx_rt_all_finite(q, HX_LEG_DOF)))
+    return hx_fail(M, HX_LEG_DOF * HX_LEG_DOF, HX_ERR_NONFINITE_INPUT);
   hx_rt_sincos(q, HX_LEG_DOF, cs); /* one shared sincos per joint */
   in[0] = cs;
   res[0] = M;
@@ -267,17 +276,20 @@ int hx_leg_kinetic_energy(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd
   hx_real cs[2 * HX_LEG_DOF];
   hx_real *res[1];
   int status;
+  int checked; /* 1 when some input is not below 2^507: the results are then checked */
   in[1] = qd;
   if (T == NULL) return HX_ERR_NULL;
-  if ((status = hx_entry_status(leg, q == NULL || qd == NULL)) == HX_OK &&
-      !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF)))
-    status = HX_ERR_NONFINITE_INPUT;
-  if (status != HX_OK) return hx_fail(T, 1, status);
+  if ((status = hx_entry_status(leg, q == NULL || qd == NULL)) != HX_OK)
+    return hx_fail(T, 1, status);
+  /* inputs below 2^507: the kernel provably stays finite (hexgen.emit.bounds), results unchecked */
+  checked = !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_below(qd, HX_LEG_DOF, HX_RT_POW2_BITS(507)));
+  if (checked && !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF)))
+    return hx_fail(T, 1, HX_ERR_NONFINITE_INPUT);
   hx_rt_sincos(q, HX_LEG_DOF, cs); /* one shared sincos per joint */
   in[0] = cs;
   res[0] = T;
   (void)hx_kernel_kinetic_energy(hx_mounts[leg].model, in, res);
-  return hx_leave(T, 1);
+  return checked ? hx_leave(T, 1) : HX_OK;
 }
 
 int hx_leg_bias(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_LEG_DOF], const hx_real g[3],
@@ -287,19 +299,22 @@ int hx_leg_bias(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_LEG_DO
   hx_real cs[2 * HX_LEG_DOF];
   hx_real *res[1];
   int status;
+  int checked; /* 1 when some input is not below 2^507: the results are then checked */
   in[1] = qd;
   if (h == NULL) return HX_ERR_NULL;
-  if ((status = hx_entry_status(leg, q == NULL || qd == NULL || g == NULL)) == HX_OK &&
-      !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF) & hx_rt_all_finite(g, 3)))
-    status = HX_ERR_NONFINITE_INPUT;
-  if (status != HX_OK) return hx_fail(h, HX_LEG_DOF, status);
+  if ((status = hx_entry_status(leg, q == NULL || qd == NULL || g == NULL)) != HX_OK)
+    return hx_fail(h, HX_LEG_DOF, status);
+  /* inputs below 2^507: the kernel provably stays finite (hexgen.emit.bounds), results unchecked */
+  checked = !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_below(qd, HX_LEG_DOF, HX_RT_POW2_BITS(507)) & hx_rt_all_below(g, 3, HX_RT_POW2_BITS(507)));
+  if (checked && !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF) & hx_rt_all_finite(g, 3)))
+    return hx_fail(h, HX_LEG_DOF, HX_ERR_NONFINITE_INPUT);
   hx_rt_sincos(q, HX_LEG_DOF, cs); /* one shared sincos per joint */
   in[0] = cs;
   hx_to_mount(&hx_mounts[leg], g, gm, 0);
   in[2] = gm;
   res[0] = h;
   (void)hx_kernel_bias(hx_mounts[leg].model, in, res);
-  return hx_leave(h, HX_LEG_DOF);
+  return checked ? hx_leave(h, HX_LEG_DOF) : HX_OK;
 }
 
 int hx_leg_inverse_dynamics(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_LEG_DOF],
@@ -310,13 +325,16 @@ int hx_leg_inverse_dynamics(int leg, const hx_real q[HX_LEG_DOF], const hx_real 
   hx_real cs[2 * HX_LEG_DOF];
   hx_real *res[1];
   int status;
+  int checked; /* 1 when some input is not below 2^507: the results are then checked */
   in[1] = qd;
   in[2] = qdd;
   if (tau == NULL) return HX_ERR_NULL;
-  if ((status = hx_entry_status(leg, q == NULL || qd == NULL || qdd == NULL || g == NULL || f == NULL)) == HX_OK &&
-      !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF) & hx_rt_all_finite(qdd, HX_LEG_DOF) & hx_rt_all_finite(g, 3) & hx_rt_all_finite(f, 3)))
-    status = HX_ERR_NONFINITE_INPUT;
-  if (status != HX_OK) return hx_fail(tau, HX_LEG_DOF, status);
+  if ((status = hx_entry_status(leg, q == NULL || qd == NULL || qdd == NULL || g == NULL || f == NULL)) != HX_OK)
+    return hx_fail(tau, HX_LEG_DOF, status);
+  /* inputs below 2^507: the kernel provably stays finite (hexgen.emit.bounds), results unchecked */
+  checked = !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_below(qd, HX_LEG_DOF, HX_RT_POW2_BITS(507)) & hx_rt_all_below(qdd, HX_LEG_DOF, HX_RT_POW2_BITS(507)) & hx_rt_all_below(g, 3, HX_RT_POW2_BITS(507)) & hx_rt_all_below(f, 3, HX_RT_POW2_BITS(507)));
+  if (checked && !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF) & hx_rt_all_finite(qdd, HX_LEG_DOF) & hx_rt_all_finite(g, 3) & hx_rt_all_finite(f, 3)))
+    return hx_fail(tau, HX_LEG_DOF, HX_ERR_NONFINITE_INPUT);
   hx_rt_sincos(q, HX_LEG_DOF, cs); /* one shared sincos per joint */
   in[0] = cs;
   hx_to_mount(&hx_mounts[leg], g, gm, 0);
@@ -325,7 +343,7 @@ int hx_leg_inverse_dynamics(int leg, const hx_real q[HX_LEG_DOF], const hx_real 
   in[4] = fm;
   res[0] = tau;
   (void)hx_kernel_inverse_dynamics(hx_mounts[leg].model, in, res);
-  return hx_leave(tau, HX_LEG_DOF);
+  return checked ? hx_leave(tau, HX_LEG_DOF) : HX_OK;
 }
 
 int hx_leg_forward_dynamics(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_LEG_DOF],
@@ -339,10 +357,10 @@ int hx_leg_forward_dynamics(int leg, const hx_real q[HX_LEG_DOF], const hx_real 
   in[1] = qd;
   in[2] = tau;
   if (qdd == NULL) return HX_ERR_NULL;
-  if ((status = hx_entry_status(leg, q == NULL || qd == NULL || tau == NULL || g == NULL || f == NULL)) == HX_OK &&
-      !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF) & hx_rt_all_finite(tau, HX_LEG_DOF) & hx_rt_all_finite(g, 3) & hx_rt_all_finite(f, 3)))
-    status = HX_ERR_NONFINITE_INPUT;
-  if (status != HX_OK) return hx_fail(qdd, HX_LEG_DOF, status);
+  if ((status = hx_entry_status(leg, q == NULL || qd == NULL || tau == NULL || g == NULL || f == NULL)) != HX_OK)
+    return hx_fail(qdd, HX_LEG_DOF, status);
+  if (!(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF) & hx_rt_all_finite(tau, HX_LEG_DOF) & hx_rt_all_finite(g, 3) & hx_rt_all_finite(f, 3)))
+    return hx_fail(qdd, HX_LEG_DOF, HX_ERR_NONFINITE_INPUT);
   hx_rt_sincos(q, HX_LEG_DOF, cs); /* one shared sincos per joint */
   in[0] = cs;
   hx_to_mount(&hx_mounts[leg], g, gm, 0);
@@ -368,10 +386,10 @@ int hx_leg_ik(int leg, const hx_real p[3], hx_real q[HX_LEG_DOF]) {
   hx_real *res[2];
   int status;
   if (q == NULL) return HX_ERR_NULL;
-  if ((status = hx_entry_status(leg, p == NULL)) == HX_OK &&
-      !(hx_rt_all_finite(p, 3)))
-    status = HX_ERR_NONFINITE_INPUT;
-  if (status != HX_OK) return hx_fail(q, HX_LEG_DOF, status);
+  if ((status = hx_entry_status(leg, p == NULL)) != HX_OK)
+    return hx_fail(q, HX_LEG_DOF, status);
+  if (!(hx_rt_all_finite(p, 3)))
+    return hx_fail(q, HX_LEG_DOF, HX_ERR_NONFINITE_INPUT);
   hx_to_mount(&hx_mounts[leg], p, pm, 1);
   in[0] = pm;
   res[0] = q;
@@ -395,6 +413,7 @@ int hx_robot_inverse_dynamics(const hx_real q[HX_NUM_JOINTS], const hx_real qd[H
   hx_real cs[2 * HX_NUM_JOINTS];
   hx_real *res[2];
   int status;
+  int checked; /* 1 when some input is not below 2^504: the results are then checked */
   in[1] = qd;
   in[2] = qdd;
   in[3] = f;
@@ -405,15 +424,18 @@ int hx_robot_inverse_dynamics(const hx_real q[HX_NUM_JOINTS], const hx_real qd[H
   if (wrench == NULL) return HX_ERR_NULL;
   hx_rt_zero(wrench, 6);
   if (tau == NULL) return HX_ERR_NULL;
-  if ((status = hx_entry_status(0, q == NULL || qd == NULL || qdd == NULL || f == NULL || g == NULL || omega == NULL || domega == NULL || accel == NULL)) == HX_OK &&
-      !(hx_rt_all_finite(q, HX_NUM_JOINTS) & hx_rt_all_finite(qd, HX_NUM_JOINTS) & hx_rt_all_finite(qdd, HX_NUM_JOINTS) & hx_rt_all_finite(f, 3 * HX_NUM_LEGS) & hx_rt_all_finite(g, 3) & hx_rt_all_finite(omega, 3) & hx_rt_all_finite(domega, 3) & hx_rt_all_finite(accel, 3)))
-    status = HX_ERR_NONFINITE_INPUT;
-  if (status != HX_OK) return hx_fail(tau, HX_NUM_JOINTS, status);
+  if ((status = hx_entry_status(0, q == NULL || qd == NULL || qdd == NULL || f == NULL || g == NULL || omega == NULL || domega == NULL || accel == NULL)) != HX_OK)
+    return hx_fail(tau, HX_NUM_JOINTS, status);
+  /* inputs below 2^504: the kernel provably stays finite (hexgen.emit.bounds), results unchecked */
+  checked = !(hx_rt_all_finite(q, HX_NUM_JOINTS) & hx_rt_all_below(qd, HX_NUM_JOINTS, HX_RT_POW2_BITS(504)) & hx_rt_all_below(qdd, HX_NUM_JOINTS, HX_RT_POW2_BITS(504)) & hx_rt_all_below(f, 3 * HX_NUM_LEGS, HX_RT_POW2_BITS(504)) & hx_rt_all_below(g, 3, HX_RT_POW2_BITS(504)) & hx_rt_all_below(omega, 3, HX_RT_POW2_BITS(504)) & hx_rt_all_below(domega, 3, HX_RT_POW2_BITS(504)) & hx_rt_all_below(accel, 3, HX_RT_POW2_BITS(504)));
+  if (checked && !(hx_rt_all_finite(q, HX_NUM_JOINTS) & hx_rt_all_finite(qd, HX_NUM_JOINTS) & hx_rt_all_finite(qdd, HX_NUM_JOINTS) & hx_rt_all_finite(f, 3 * HX_NUM_LEGS) & hx_rt_all_finite(g, 3) & hx_rt_all_finite(omega, 3) & hx_rt_all_finite(domega, 3) & hx_rt_all_finite(accel, 3)))
+    return hx_fail(tau, HX_NUM_JOINTS, HX_ERR_NONFINITE_INPUT);
   hx_rt_sincos(q, HX_NUM_JOINTS, cs);
   in[0] = cs;
   res[0] = tau;
   res[1] = wrench;
   hxk_robot_inverse_dynamics(in, res);
+  if (!checked) return HX_OK;
   if (!hx_rt_all_finite(wrench, 6)) {
     hx_rt_zero(tau, HX_NUM_JOINTS);
     hx_rt_zero(wrench, 6);

@@ -9,6 +9,7 @@ from typing import Callable
 from ..description.model import Robot
 from ..symbolic.functions import SymbolicFunction, leg_model_functions, robot_function
 from ..symbolic.ik import supports_analytic_ik
+from .bounds import free_input_exponent
 from .c_printer import is_polynomial, kernel_body, op_count
 from .casadi_bridge import to_casadi
 from .render import KernelSpec, PortSpec, render_files, template_context
@@ -29,12 +30,20 @@ def _bounded(f, fn: SymbolicFunction) -> bool:
     return [p.name for p in fn.inputs] == ["cs"] and is_polynomial(f)
 
 
+def _input_limit(f, fn: SymbolicFunction, real: str) -> int | None:
+    """For a polynomial kernel with inputs besides cos/sin: the exponent e such that inputs below 2^e
+    provably cannot make it overflow (hexgen.emit.bounds); None otherwise."""
+    if not is_polynomial(f):
+        return None
+    return free_input_exponent(f, {k for k, p in enumerate(fn.inputs) if p.name == "cs"}, real)
+
+
 def _spec(fn: SymbolicFunction, c_name: str, model: str | None, real: str) -> KernelSpec:
     f = to_casadi(fn, c_name)
     return KernelSpec(c_name, fn.name, fn.doc, model,
                       tuple(PortSpec(p.name, len(p.entries), p.doc) for p in fn.inputs),
                       tuple(PortSpec(p.name, len(p.entries), p.doc) for p in fn.outputs),
-                      op_count(f), kernel_body(f, real), _bounded(f, fn))
+                      op_count(f), kernel_body(f, real), _bounded(f, fn), _input_limit(f, fn, real))
 
 
 def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, precision: str = "double") -> GenerationResult:

@@ -57,6 +57,7 @@ class KernelSpec:
     ops: OpCount
     body: str
     bounded: bool = False   # a polynomial of the joints' cos/sin only: finite for every finite input
+    input_limit: int | None = None   # polynomial: inputs other than cos/sin below 2^input_limit cannot overflow it
 
 
 def c_literal(x: float, real: str = "double") -> str:
@@ -129,6 +130,7 @@ def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: li
         "models": models,
         "kernel_kinds": KERNEL_ORDER,
         "bounded": _bounded_kinds(kernels),
+        "input_limit": _input_limits(kernels),
         "facets": facets,
         "kernels": kernels,
         "robot_kernel": next(k for k in kernels if k.kind == "robot_inverse_dynamics"),
@@ -143,6 +145,18 @@ def _bounded_kinds(kernels: list[KernelSpec]) -> dict[str, bool]:
     so that the wrapper may skip its output check."""
     return {kind: all(k.bounded for k in kernels if k.kind == kind and k.model is not None)
             for kind in KERNEL_ORDER}
+
+
+def _input_limits(kernels: list[KernelSpec]) -> dict[str, int | None]:
+    """Per kernel kind (leg kinds and robot_inverse_dynamics): the exponent below which the wrapper's
+    inputs need no output check, i.e. the smallest KernelSpec.input_limit over the models, less 2 bits
+    for the wrapper's own frame rotation of its inputs (|R v|_i <= 3 max|v|); None when some model's
+    kernel of that kind has no such bound (it is then always checked)."""
+    out = {}
+    for kind in [*KERNEL_ORDER, "robot_inverse_dynamics"]:
+        limits = [k.input_limit for k in kernels if k.kind == kind]
+        out[kind] = min(limits) - 2 if limits and None not in limits and min(limits) >= 2 else None
+    return out
 
 
 def _template_env() -> jinja2.Environment:
