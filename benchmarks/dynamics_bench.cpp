@@ -7,13 +7,17 @@
 // velocity, foot forces zero). Before timing, each result is compared with the NumPy reference
 // written into STATES.bin by dynamics_bench.py. Every call is timed on its own with steady_clock;
 // the median cost of an empty timed region is subtracted and reported. One JSON line per record.
+//
+// All contenders are interleaved: each repeat times one pass over the states of every (contender,
+// function) in turn, so that a burst of noise from the VM (which lasts seconds) falls on all of them
+// alike instead of on whichever contender happened to be running; a warm-up runs every job first.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -56,37 +60,54 @@ double timer_overhead() {
   return t[t.size() / 2];
 }
 
-struct Record {
+// One (contender, function) to time. The timed loops are members of the template below, so the call
+// being timed is the contender's own code, with no indirection inside the timed region.
+struct Job {
   std::string contender, function;
-  double median, p99, max_err;
-  int samples;
-  double loop_mean;  // mean per call over back-to-back passes (throughput; no per-call timer)
+  int n = 0;
+  double max_err = 0;
+  std::vector<double> times, passes;  // per-call times (ns, overhead subtracted); mean per call of each pass
+  virtual ~Job() = default;
+  virtual void check() = 0;                  // compare every state's result with the reference
+  virtual void timed_pass(double overhead) = 0;
+  virtual void loop_pass() = 0;              // back to back, no per-call timer (throughput)
 };
 
 template <class Compute, class Check>
-Record run(const std::string &contender, const std::string &function, int n, int repeats, double overhead, Compute compute,
-           Check check) {
-  double max_err = 0;
-  for (int i = 0; i < n; ++i) { compute(i); max_err = std::max(max_err, check(i)); }
-  std::vector<double> t;
-  t.reserve((size_t)n * repeats);
-  for (int r = 0; r < repeats; ++r) {
+struct JobOf : Job {
+  Compute compute;
+  Check check_one;
+  JobOf(Compute c, Check k) : compute(c), check_one(k) {}
+  void check() override {
+    for (int i = 0; i < n; ++i) { compute(i); max_err = std::max(max_err, check_one(i)); }
+  }
+  void timed_pass(double overhead) override {
     for (int i = 0; i < n; ++i) {
       double a = now();
       compute(i);
       double b = now();
-      t.push_back(std::max(0.0, b - a - overhead));
+      times.push_back(std::max(0.0, b - a - overhead));
     }
   }
-  std::sort(t.begin(), t.end());
-  std::vector<double> passes;
-  for (int r = 0; r < repeats; ++r) {
+  void loop_pass() override {
     double a = now();
     for (int i = 0; i < n; ++i) compute(i);
     passes.push_back((now() - a) / n);
   }
-  std::sort(passes.begin(), passes.end());
-  return {contender, function, t[t.size() / 2], t[(size_t)(0.99 * (t.size() - 1))], max_err, n, passes[passes.size() / 2]};
+};
+
+template <class Compute, class Check>
+std::unique_ptr<Job> run(const std::string &contender, const std::string &function, int n, Compute compute, Check check) {
+  auto job = std::make_unique<JobOf<Compute, Check>>(compute, check);
+  job->contender = contender;
+  job->function = function;
+  job->n = n;
+  return job;
+}
+
+double percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  return v[(size_t)(p * (v.size() - 1))];
 }
 
 double maxdiff(const double *a, const double *b, int n) {
@@ -113,41 +134,36 @@ int main(int argc, char **argv) {
   if (!in) { std::fprintf(stderr, "short states file\n"); return 2; }
   const double overhead = timer_overhead();
   const double g[3] = {0, 0, -9.81}, zero3[3] = {0, 0, 0};
-  std::vector<Record> out;
+  std::vector<std::unique_ptr<Job>> out;
   double buf[256], buf2[64];
 
   // ---- hexgen (leg 0, body frame) ----
-  out.push_back(run("hexgen", "leg_fk", nleg, repeats, overhead, [&](int i) { hx_leg_fk(0, legs[i].q, buf); g_sink[0] += buf[0]; },
+  out.push_back(run("hexgen", "leg_fk", nleg, [&](int i) { hx_leg_fk(0, legs[i].q, buf); g_sink[0] += buf[0]; },
                     [&](int i) { hx_leg_fk(0, legs[i].q, buf); return maxdiff(buf, legs[i].p, 3); }));
-  out.push_back(run("hexgen", "leg_jacobian", nleg, repeats, overhead, [&](int i) { hx_leg_jacobian(0, legs[i].q, buf); g_sink[0] += buf[0]; },
+  out.push_back(run("hexgen", "leg_jacobian", nleg, [&](int i) { hx_leg_jacobian(0, legs[i].q, buf); g_sink[0] += buf[0]; },
                     [&](int i) { hx_leg_jacobian(0, legs[i].q, buf); return maxdiff(buf, legs[i].J, 3 * kDof); }));
-  out.push_back(run("hexgen", "leg_mass_matrix", nleg, repeats, overhead, [&](int i) { hx_leg_mass_matrix(0, legs[i].q, buf); g_sink[0] += buf[0]; },
+  out.push_back(run("hexgen", "leg_mass_matrix", nleg, [&](int i) { hx_leg_mass_matrix(0, legs[i].q, buf); g_sink[0] += buf[0]; },
                     [&](int i) { hx_leg_mass_matrix(0, legs[i].q, buf); return maxdiff(buf, legs[i].M, kDof * kDof); }));
-  out.push_back(run("hexgen", "leg_bias", nleg, repeats, overhead, [&](int i) { hx_leg_bias(0, legs[i].q, legs[i].qd, g, buf); g_sink[0] += buf[0]; },
+  out.push_back(run("hexgen", "leg_bias", nleg, [&](int i) { hx_leg_bias(0, legs[i].q, legs[i].qd, g, buf); g_sink[0] += buf[0]; },
                     [&](int i) { hx_leg_bias(0, legs[i].q, legs[i].qd, g, buf); return maxdiff(buf, legs[i].h, kDof); }));
-  out.push_back(run("hexgen", "leg_inverse_dynamics", nleg, repeats, overhead,
+  out.push_back(run("hexgen", "leg_inverse_dynamics", nleg,
                     [&](int i) { hx_leg_inverse_dynamics(0, legs[i].q, legs[i].qd, legs[i].qdd, g, zero3, buf); g_sink[0] += buf[0]; },
                     [&](int i) { hx_leg_inverse_dynamics(0, legs[i].q, legs[i].qd, legs[i].qdd, g, zero3, buf); return maxdiff(buf, legs[i].id, kDof); }));
-  out.push_back(run("hexgen", "leg_forward_dynamics", nleg, repeats, overhead,
+  out.push_back(run("hexgen", "leg_forward_dynamics", nleg,
                     [&](int i) { hx_leg_forward_dynamics(0, legs[i].q, legs[i].qd, legs[i].tau, g, zero3, buf); g_sink[0] += buf[0]; },
                     [&](int i) { hx_leg_forward_dynamics(0, legs[i].q, legs[i].qd, legs[i].tau, g, zero3, buf); return maxdiff(buf, legs[i].fd, kDof); }));
-  out.push_back(run("hexgen", "leg_ik", nleg, repeats, overhead, [&](int i) { hx_leg_ik(0, legs[i].p, buf); g_sink[0] += buf[0]; },
+  out.push_back(run("hexgen", "leg_ik", nleg, [&](int i) { hx_leg_ik(0, legs[i].p, buf); g_sink[0] += buf[0]; },
                     [&](int i) { hx_leg_ik(0, legs[i].p, buf); hx_leg_fk(0, buf, buf2); return maxdiff(buf2, legs[i].p, 3); }));
-  {
-    static double f0[3 * kLegs] = {0};
-    out.push_back(run("hexgen", "robot_inverse_dynamics", nrob, repeats, overhead,
-                      [&](int i) { const RobotState &s = robots[i]; hx_robot_inverse_dynamics(s.q, s.qd, s.qdd, f0, g, s.omega, s.domega, s.accel, buf, buf2); g_sink[0] += buf[0]; },
-                      [&](int i) { const RobotState &s = robots[i]; hx_robot_inverse_dynamics(s.q, s.qd, s.qdd, f0, g, s.omega, s.domega, s.accel, buf, buf2);
-                                   return std::max(maxdiff(buf, s.tau, kJ), maxdiff(buf2, s.wrench, 6)); }));
-  }
-
-  {
-    static hx_leg_model_t mo[kLegs];
-    out.push_back(run("hexgen", "robot_model_fused", nrob, repeats, overhead,
-                      [&](int i) { hx_robot_model(robots[i].q, robots[i].qd, g, mo); g_sink[0] += mo[0].M[0]; },
-                      [&](int i) { hx_robot_model(robots[i].q, robots[i].qd, g, mo);
-                                   return maxdiff(reinterpret_cast<const double *>(mo), robots[i].model, (int)(sizeof mo / sizeof(double))); }));
-  }
+  static double f0[3 * kLegs] = {0};
+  out.push_back(run("hexgen", "robot_inverse_dynamics", nrob,
+                    [&](int i) { const RobotState &s = robots[i]; hx_robot_inverse_dynamics(s.q, s.qd, s.qdd, f0, g, s.omega, s.domega, s.accel, buf, buf2); g_sink[0] += buf[0]; },
+                    [&](int i) { const RobotState &s = robots[i]; hx_robot_inverse_dynamics(s.q, s.qd, s.qdd, f0, g, s.omega, s.domega, s.accel, buf, buf2);
+                                 return std::max(maxdiff(buf, s.tau, kJ), maxdiff(buf2, s.wrench, 6)); }));
+  static hx_leg_model_t mo[kLegs];
+  out.push_back(run("hexgen", "robot_model_fused", nrob,
+                    [&](int i) { hx_robot_model(robots[i].q, robots[i].qd, g, mo); g_sink[0] += mo[0].M[0]; },
+                    [&](int i) { hx_robot_model(robots[i].q, robots[i].qd, g, mo);
+                                 return maxdiff(reinterpret_cast<const double *>(mo), robots[i].model, (int)(sizeof mo / sizeof(double))); }));
 
   // ---- Pinocchio ----
   pinocchio::Model pleg, prob;
@@ -159,41 +175,39 @@ int main(int argc, char **argv) {
   auto vec = [](const double *p, int n) { return Eigen::Map<const Vec>(p, n); };
   Vec v0 = Vec::Zero(kDof);
   pinocchio::Data::Matrix6x Jf = pinocchio::Data::Matrix6x::Zero(6, kDof);
-  out.push_back(run("pinocchio", "leg_fk", nleg, repeats, overhead,
+  out.push_back(run("pinocchio", "leg_fk", nleg,
                     [&](int i) { pinocchio::framesForwardKinematics(pleg, dleg, vec(legs[i].q, kDof)); g_sink[0] += dleg.oMf[foot].translation()[0]; },
                     [&](int i) { pinocchio::framesForwardKinematics(pleg, dleg, vec(legs[i].q, kDof)); return maxdiff(dleg.oMf[foot].translation().data(), legs[i].p, 3); }));
-  out.push_back(run("pinocchio", "leg_jacobian", nleg, repeats, overhead,
+  out.push_back(run("pinocchio", "leg_jacobian", nleg,
                     [&](int i) { pinocchio::computeFrameJacobian(pleg, dleg, vec(legs[i].q, kDof), foot, pinocchio::LOCAL_WORLD_ALIGNED, Jf); g_sink[0] += Jf(0, 0); },
                     [&](int i) { pinocchio::computeFrameJacobian(pleg, dleg, vec(legs[i].q, kDof), foot, pinocchio::LOCAL_WORLD_ALIGNED, Jf);
                                  double m = 0; for (int r = 0; r < 3; ++r) for (int c = 0; c < kDof; ++c) m = std::max(m, std::fabs(Jf(r, c) - legs[i].J[r * kDof + c])); return m; }));
-  out.push_back(run("pinocchio", "leg_mass_matrix", nleg, repeats, overhead,
+  out.push_back(run("pinocchio", "leg_mass_matrix", nleg,
                     [&](int i) { pinocchio::crba(pleg, dleg, vec(legs[i].q, kDof)); g_sink[0] += dleg.M(0, 0); },
                     [&](int i) { pinocchio::crba(pleg, dleg, vec(legs[i].q, kDof)); dleg.M.triangularView<Eigen::StrictlyLower>() = dleg.M.transpose().triangularView<Eigen::StrictlyLower>();
                                  double m = 0; for (int r = 0; r < kDof; ++r) for (int c = 0; c < kDof; ++c) m = std::max(m, std::fabs(dleg.M(r, c) - legs[i].M[r * kDof + c])); return m; }));
-  out.push_back(run("pinocchio", "leg_bias", nleg, repeats, overhead,
+  out.push_back(run("pinocchio", "leg_bias", nleg,
                     [&](int i) { pinocchio::nonLinearEffects(pleg, dleg, vec(legs[i].q, kDof), vec(legs[i].qd, kDof)); g_sink[0] += dleg.nle[0]; },
                     [&](int i) { pinocchio::nonLinearEffects(pleg, dleg, vec(legs[i].q, kDof), vec(legs[i].qd, kDof)); return maxdiff(dleg.nle.data(), legs[i].h, kDof); }));
-  out.push_back(run("pinocchio", "leg_inverse_dynamics", nleg, repeats, overhead,
+  out.push_back(run("pinocchio", "leg_inverse_dynamics", nleg,
                     [&](int i) { pinocchio::rnea(pleg, dleg, vec(legs[i].q, kDof), vec(legs[i].qd, kDof), vec(legs[i].qdd, kDof)); g_sink[0] += dleg.tau[0]; },
                     [&](int i) { pinocchio::rnea(pleg, dleg, vec(legs[i].q, kDof), vec(legs[i].qd, kDof), vec(legs[i].qdd, kDof)); return maxdiff(dleg.tau.data(), legs[i].id, kDof); }));
-  out.push_back(run("pinocchio", "leg_forward_dynamics", nleg, repeats, overhead,
+  out.push_back(run("pinocchio", "leg_forward_dynamics", nleg,
                     [&](int i) { pinocchio::aba(pleg, dleg, vec(legs[i].q, kDof), vec(legs[i].qd, kDof), vec(legs[i].tau, kDof)); g_sink[0] += dleg.ddq[0]; },
                     [&](int i) { pinocchio::aba(pleg, dleg, vec(legs[i].q, kDof), vec(legs[i].qd, kDof), vec(legs[i].tau, kDof)); return maxdiff(dleg.ddq.data(), legs[i].fd, kDof); }));
-  {
-    Vec q(prob.nq), v(prob.nv), a(prob.nv);
-    auto fill = [&](const RobotState &s) {
-      q.setZero();
-      q[6] = 1.0;  // identity orientation (x, y, z, w)
-      for (int k = 0; k < kJ; ++k) { q[7 + perm[k]] = s.q[k]; v[6 + perm[k]] = s.qd[k]; a[6 + perm[k]] = s.qdd[k]; }
-      for (int k = 0; k < 3; ++k) { v[k] = 0; v[3 + k] = s.omega[k]; a[k] = s.accel[k]; a[3 + k] = s.domega[k]; }
-    };
-    out.push_back(run("pinocchio", "robot_inverse_dynamics", nrob, repeats, overhead,
-                      [&](int i) { fill(robots[i]); pinocchio::rnea(prob, drob, q, v, a); g_sink[0] += drob.tau[0]; },
-                      [&](int i) { fill(robots[i]); pinocchio::rnea(prob, drob, q, v, a);
-                                   double m = maxdiff(drob.tau.data(), robots[i].wrench, 6);
-                                   for (int k = 0; k < kJ; ++k) m = std::max(m, std::fabs(drob.tau[6 + perm[k]] - robots[i].tau[k]));
-                                   return m; }));
-  }
+  Vec q(prob.nq), v(prob.nv), a(prob.nv);
+  auto fill = [&](const RobotState &s) {
+    q.setZero();
+    q[6] = 1.0;  // identity orientation (x, y, z, w)
+    for (int k = 0; k < kJ; ++k) { q[7 + perm[k]] = s.q[k]; v[6 + perm[k]] = s.qd[k]; a[6 + perm[k]] = s.qdd[k]; }
+    for (int k = 0; k < 3; ++k) { v[k] = 0; v[3 + k] = s.omega[k]; a[k] = s.accel[k]; a[3 + k] = s.domega[k]; }
+  };
+  out.push_back(run("pinocchio", "robot_inverse_dynamics", nrob,
+                    [&](int i) { fill(robots[i]); pinocchio::rnea(prob, drob, q, v, a); g_sink[0] += drob.tau[0]; },
+                    [&](int i) { fill(robots[i]); pinocchio::rnea(prob, drob, q, v, a);
+                                 double m = maxdiff(drob.tau.data(), robots[i].wrench, 6);
+                                 for (int k = 0; k < kJ; ++k) m = std::max(m, std::fabs(drob.tau[6 + perm[k]] - robots[i].tau[k]));
+                                 return m; }));
 
   // ---- MuJoCo ----
   char err[1000];
@@ -204,15 +218,15 @@ int main(int argc, char **argv) {
   auto setleg = [&](const LegState &s, bool vel) {
     for (int k = 0; k < kDof; ++k) { dl->qpos[k] = s.q[k]; dl->qvel[k] = vel ? s.qd[k] : 0; }
   };
-  out.push_back(run("mujoco", "leg_fk", nleg, repeats, overhead, [&](int i) { setleg(legs[i], false); mj_kinematics(mleg, dl); g_sink[0] += dl->site_xpos[3 * site]; },
+  out.push_back(run("mujoco", "leg_fk", nleg, [&](int i) { setleg(legs[i], false); mj_kinematics(mleg, dl); g_sink[0] += dl->site_xpos[3 * site]; },
                     [&](int i) { setleg(legs[i], false); mj_kinematics(mleg, dl); return maxdiff(dl->site_xpos + 3 * site, legs[i].p, 3); }));
-  out.push_back(run("mujoco", "leg_jacobian", nleg, repeats, overhead,
+  out.push_back(run("mujoco", "leg_jacobian", nleg,
                     [&](int i) { setleg(legs[i], false); mj_kinematics(mleg, dl); mj_comPos(mleg, dl); mj_jacSite(mleg, dl, buf, nullptr, site); g_sink[0] += buf[0]; },
                     [&](int i) { setleg(legs[i], false); mj_kinematics(mleg, dl); mj_comPos(mleg, dl); mj_jacSite(mleg, dl, buf, nullptr, site); return maxdiff(buf, legs[i].J, 3 * kDof); }));
-  out.push_back(run("mujoco", "leg_mass_matrix", nleg, repeats, overhead,
+  out.push_back(run("mujoco", "leg_mass_matrix", nleg,
                     [&](int i) { setleg(legs[i], false); mj_kinematics(mleg, dl); mj_comPos(mleg, dl); mj_crb(mleg, dl); mj_fullM(mleg, dl, buf); g_sink[0] += buf[0]; },
                     [&](int i) { setleg(legs[i], false); mj_kinematics(mleg, dl); mj_comPos(mleg, dl); mj_crb(mleg, dl); mj_fullM(mleg, dl, buf); return maxdiff(buf, legs[i].M, kDof * kDof); }));
-  out.push_back(run("mujoco", "leg_bias", nleg, repeats, overhead,
+  out.push_back(run("mujoco", "leg_bias", nleg,
                     [&](int i) { setleg(legs[i], true); mj_kinematics(mleg, dl); mj_comPos(mleg, dl); mj_comVel(mleg, dl); mj_rne(mleg, dl, 0, buf); g_sink[0] += buf[0]; },
                     [&](int i) { setleg(legs[i], true); mj_kinematics(mleg, dl); mj_comPos(mleg, dl); mj_comVel(mleg, dl); mj_rne(mleg, dl, 0, buf); return maxdiff(buf, legs[i].h, kDof); }));
   auto mj_id = [&](const LegState &s) {
@@ -221,14 +235,14 @@ int main(int argc, char **argv) {
     mj_kinematics(mleg, dl); mj_comPos(mleg, dl); mj_comVel(mleg, dl); mj_rne(mleg, dl, 1, buf);
     for (int k = 0; k < kDof; ++k) buf[k] += mleg->dof_armature[k] * s.qdd[k];  // mj_rne leaves the armature out
   };
-  out.push_back(run("mujoco", "leg_inverse_dynamics", nleg, repeats, overhead, [&](int i) { mj_id(legs[i]); g_sink[0] += buf[0]; },
+  out.push_back(run("mujoco", "leg_inverse_dynamics", nleg, [&](int i) { mj_id(legs[i]); g_sink[0] += buf[0]; },
                     [&](int i) { mj_id(legs[i]); return maxdiff(buf, legs[i].id, kDof); }));
   auto mj_fd = [&](const LegState &s) {
     setleg(s, true);
     for (int k = 0; k < kDof; ++k) dl->qfrc_applied[k] = s.tau[k];
     mj_forward(mleg, dl);
   };
-  out.push_back(run("mujoco", "leg_forward_dynamics", nleg, repeats, overhead, [&](int i) { mj_fd(legs[i]); g_sink[0] += dl->qacc[0]; },
+  out.push_back(run("mujoco", "leg_forward_dynamics", nleg, [&](int i) { mj_fd(legs[i]); g_sink[0] += dl->qacc[0]; },
                     [&](int i) { mj_fd(legs[i]); return maxdiff(dl->qacc, legs[i].fd, kDof); }));
   auto mj_robot = [&](const RobotState &s) {
     dr->qpos[0] = dr->qpos[1] = 0; dr->qpos[2] = 0.5; dr->qpos[3] = 1; dr->qpos[4] = dr->qpos[5] = dr->qpos[6] = 0;
@@ -236,13 +250,23 @@ int main(int argc, char **argv) {
     for (int k = 0; k < kJ; ++k) { dr->qpos[7 + k] = s.q[k]; dr->qvel[6 + k] = s.qd[k]; dr->qacc[6 + k] = s.qdd[k]; }
     mj_inverse(mrob, dr);
   };
-  out.push_back(run("mujoco", "robot_inverse_dynamics", nrob, repeats, overhead, [&](int i) { mj_robot(robots[i]); g_sink[0] += dr->qfrc_inverse[0]; },
+  out.push_back(run("mujoco", "robot_inverse_dynamics", nrob, [&](int i) { mj_robot(robots[i]); g_sink[0] += dr->qfrc_inverse[0]; },
                     [&](int i) { mj_robot(robots[i]); return std::max(maxdiff(dr->qfrc_inverse + 6, robots[i].tau, kJ), maxdiff(dr->qfrc_inverse, robots[i].wrench, 6)); }));
 
-  for (const auto &r : out) {
+  // check everything, warm up, then time all jobs interleaved, repeat by repeat
+  for (auto &job : out) job->check();
+  for (int r = 0; r < 3; ++r)
+    for (auto &job : out) job->loop_pass();
+  for (auto &job : out) job->passes.clear();
+  for (int r = 0; r < repeats; ++r)
+    for (auto &job : out) job->timed_pass(overhead);
+  for (int r = 0; r < repeats; ++r)
+    for (auto &job : out) job->loop_pass();
+  for (const auto &job : out) {
     std::printf("{\"contender\": \"%s\", \"function\": \"%s\", \"median_ns\": %.2f, \"p99_ns\": %.2f, \"max_abs_err\": %.3e, "
                 "\"samples\": %d, \"repeats\": %d, \"timer_overhead_ns\": %.2f, \"loop_mean_ns\": %.2f}\n",
-                r.contender.c_str(), r.function.c_str(), r.median, r.p99, r.max_err, r.samples, repeats, overhead, r.loop_mean);
+                job->contender.c_str(), job->function.c_str(), percentile(job->times, 0.5), percentile(job->times, 0.99),
+                job->max_err, job->n, repeats, overhead, percentile(job->passes, 0.5));
   }
   std::fprintf(stderr, "sink %g\n", g_sink[0]);
   mj_deleteData(dl); mj_deleteData(dr); mj_deleteModel(mleg); mj_deleteModel(mrob);
