@@ -27,36 +27,23 @@ extern "C" {
 #define HX_RT_HOT_INLINE inline
 #endif
 
-/* 1 if all n values are finite (no NaN, no +-Inf), else 0. n <= 0 gives 1.
- * On the bit pattern: a value is not finite exactly when its exponent bits are all ones. Integer
- * tests have no dependency chain through the floating-point adder and reduce in parallel. */
+/* Finiteness and magnitude tests on the bit pattern: integer tests have no dependency chain through
+ * the floating-point adder and reduce in parallel. Without its sign bit, a value's pattern grows with
+ * its magnitude; infinities and NaNs have all exponent bits set, above every finite pattern. */
 #if HX_REAL_IS_FLOAT
 typedef uint32_t hx_rt_bits;
-#define HX_RT_EXPONENT ((hx_rt_bits)0x7F800000u)
+#define HX_RT_EXPONENT ((hx_rt_bits)0x7F800000u)       /* the pattern of +infinity */
+#define HX_RT_POW2_BITS(e) ((hx_rt_bits)((e) + 127) << 23)
 #else
 typedef uint64_t hx_rt_bits;
 #define HX_RT_EXPONENT ((hx_rt_bits)0x7FF0000000000000u)
-#endif
-static inline int hx_rt_all_finite(const hx_real *v, int n) {
-  int i, bad = 0;
-  for (i = 0; i < n; ++i) {
-    hx_rt_bits b;
-    memcpy(&b, &v[i], sizeof b);
-    bad |= (b & HX_RT_EXPONENT) == HX_RT_EXPONENT;
-  }
-  return !bad;
-}
-
-/* The bit pattern of 2^e for a normal power of two (-bias < e <= bias): a value v has |v| < 2^e
- * exactly when its pattern without the sign bit is below it (infinities and NaNs are above). */
-#if HX_REAL_IS_FLOAT
-#define HX_RT_POW2_BITS(e) ((hx_rt_bits)((e) + 127) << 23)
-#else
 #define HX_RT_POW2_BITS(e) ((hx_rt_bits)((e) + 1023) << 52)
 #endif
+/* HX_RT_POW2_BITS(e): the pattern of 2^e for a normal power of two (-bias < e <= bias), so that
+ * |v| < 2^e exactly when v's pattern without the sign bit is below it. */
 
-/* 1 if all n values have magnitude below the power of two whose pattern is `limit`
- * (HX_RT_POW2_BITS), hence are finite; else 0. Same bit-pattern test as hx_rt_all_finite. */
+/* 1 if all n values have magnitude below the value whose pattern is `limit` (HX_RT_POW2_BITS, or
+ * HX_RT_EXPONENT for "finite"), else 0. NaNs are never below. n <= 0 gives 1. */
 static inline int hx_rt_all_below(const hx_real *v, int n, hx_rt_bits limit) {
   int i, bad = 0;
   for (i = 0; i < n; ++i) {
@@ -65,6 +52,11 @@ static inline int hx_rt_all_below(const hx_real *v, int n, hx_rt_bits limit) {
     bad |= (b & ~((hx_rt_bits)1 << (8 * sizeof b - 1))) >= limit;
   }
   return !bad;
+}
+
+/* 1 if all n values are finite (no NaN, no +-Inf), else 0. n <= 0 gives 1. */
+static inline int hx_rt_all_finite(const hx_real *v, int n) {
+  return hx_rt_all_below(v, n, HX_RT_EXPONENT);
 }
 
 /* Set n values to zero; NULL is allowed and ignored. */
