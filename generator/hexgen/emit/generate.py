@@ -23,19 +23,20 @@ class GenerationResult:
     seconds_emit: float
 
 
-def _bounded(f, fn: SymbolicFunction) -> bool:
-    """True when the kernel's outputs cannot overflow: its only input is the joints' (cos, sin), every
-    entry of which the wrapper computes within [-1 - 1e-15, 1 + 1e-15], and it is a polynomial of them
-    with finite coefficients (e.g. FK, Jacobian, mass matrix). Its wrapper needs no output check."""
-    return [p.name for p in fn.inputs] == ["cs"] and is_polynomial(f)
+def _overflow_bounds(f, fn: SymbolicFunction, real: str) -> tuple[bool, int | None]:
+    """(bounded, input_limit) of a kernel, for its wrapper's output check.
 
-
-def _input_limit(f, fn: SymbolicFunction, real: str) -> int | None:
-    """For a polynomial kernel with inputs besides cos/sin: the exponent e such that inputs below 2^e
-    provably cannot make it overflow (hexgen.emit.bounds); None otherwise."""
+    bounded: its only input is the joints' (cos, sin), every entry of which the wrapper computes within
+    [-1 - 1e-15, 1 + 1e-15], and it is a polynomial of them with finite coefficients (e.g. FK, Jacobian,
+    mass matrix): its results need no check. input_limit: for a polynomial with other inputs, the
+    exponent e such that those inputs below 2^e provably cannot make it overflow (hexgen.emit.bounds).
+    """
     if not is_polynomial(f):
-        return None
-    return free_input_exponent(f, {k for k, p in enumerate(fn.inputs) if p.name == "cs"}, real)
+        return False, None
+    unit = {k for k, p in enumerate(fn.inputs) if p.name == "cs"}
+    if unit and len(unit) == len(fn.inputs):
+        return True, None
+    return False, free_input_exponent(f, unit, real)
 
 
 def _spec(fn: SymbolicFunction, c_name: str, model: str | None, real: str) -> KernelSpec:
@@ -43,7 +44,7 @@ def _spec(fn: SymbolicFunction, c_name: str, model: str | None, real: str) -> Ke
     return KernelSpec(c_name, fn.name, fn.doc, model,
                       tuple(PortSpec(p.name, len(p.entries), p.doc) for p in fn.inputs),
                       tuple(PortSpec(p.name, len(p.entries), p.doc) for p in fn.outputs),
-                      op_count(f), kernel_body(f, real), _bounded(f, fn), _input_limit(f, fn, real))
+                      op_count(f), kernel_body(f, real), *_overflow_bounds(f, fn, real))
 
 
 def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, precision: str = "double") -> GenerationResult:
