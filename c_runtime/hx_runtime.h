@@ -90,7 +90,7 @@ static inline int hx_rt_chol3(const hx_real *A, hx_real shift, hx_real min_pivot
  *  - |q| <= HX_TRIG_DIRECT (just past pi: every revolute joint within its range): one polynomial each,
  *    sin q = q + q^3 P(q^2), cos q = 1 + q^2 Q(q^2), with no argument reduction and no quadrant
  *    fix-up, so the joint angle reaches the kernel through ~6 dependent multiply-adds. P and Q are
- *    near-minimax on [-pi, pi] (fitted by c_runtime/tools/fit_sincos.py; truncation 3e-18 / 2e-19 in
+ *    near-minimax on [-pi, pi] (fitted by c_runtime/tools/fit_sincos.py; truncation 3e-18 / 3.5e-17 in
  *    double, 1.5e-9 / 1.2e-10 in float), evaluated by Estrin's scheme;
  *  - otherwise Cody-Waite reduction to |r| <= pi/4 (pi/2 in two parts) and Taylor polynomials, libm
  *    past HX_TRIG_LIMIT (1e5 rad in double, 1e3 in float).
@@ -122,16 +122,17 @@ static const hx_real hx_rt_cos_c[8] = {-5.0e-01f, 4.1666667e-02f, -1.3888889e-03
 #define HX_PIO2_LO 6.077100506506192e-11
 #define HX_LIBM_SIN sin
 #define HX_LIBM_COS cos
-/* direct path, |q| <= HX_TRIG_DIRECT (zero-padded to the 12 terms of hx_rt_poly12) */
-static const hx_real hx_rt_direct_sin_c[12] = {
+/* direct path, |q| <= HX_TRIG_DIRECT: 10 terms each (the same count for both, so that the compiler
+ * evaluates the two polynomials as one two-wide vector; 11 for Q would be 1.8e-19 instead of 3.5e-17) */
+static const hx_real hx_rt_direct_sin_c[10] = {
     -1.666666666666666e-1, 8.3333333333330888e-3, -1.9841269841234741e-4, 2.7557319221376074e-6,
     -2.5052108270682196e-8, 1.605904065249222e-10, -7.6471063971825627e-13, 2.810787919880594e-15,
-    -8.1716456866748144e-18, 1.7518402429646381e-20, 0, 0};
-static const hx_real hx_rt_direct_cos_c[12] = {
-    -5.0e-1, 4.166666666666665e-2, -1.3888888888888539e-3, 2.4801587301551674e-5,
-    -2.7557319221875237e-7, 2.0876756909214798e-9, -1.1470743676483713e-11, 4.7794460931272545e-14,
-    -1.5615853341565276e-16, 4.0874422051277411e-19, -7.9937014550000128e-22, 0};
-#define hx_rt_direct_poly hx_rt_poly12
+    -8.1716456866748144e-18, 1.7518402429646381e-20};
+static const hx_real hx_rt_direct_cos_c[10] = {
+    -4.9999999999999946e-1, 4.1666666666663978e-2, -1.3888888888842952e-3, 2.4801587297700381e-5,
+    -2.7557319034972946e-7, 2.0876751300562766e-9, -1.1470636112383975e-11, 4.7781250743983476e-14,
+    -1.5515329669005728e-16, 3.6558251881883016e-19};
+#define hx_rt_direct_poly hx_rt_poly10
 /* reduced path: (-1)^n / (2n+1)! and (-1)^n / (2n)!, n = 1..8: truncation below 1e-18 on |r| <= pi/4 */
 static const hx_real hx_rt_sin_c[8] = {-1.6666666666666666e-01, 8.333333333333333e-03, -1.984126984126984e-04,
                                        2.7557319223985893e-06, -2.505210838544172e-08, 1.6059043836821613e-10,
@@ -148,10 +149,10 @@ static inline hx_real hx_rt_poly8(const hx_real *c, hx_real x) {
 }
 
 #if !HX_REAL_IS_FLOAT
-/* c[0] + ... + c[11] x^11 by Estrin's scheme (depth 4). */
-static inline hx_real hx_rt_poly12(const hx_real *c, hx_real x) {
+/* c[0] + ... + c[9] x^9 by Estrin's scheme (depth 4). */
+static inline hx_real hx_rt_poly10(const hx_real *c, hx_real x) {
   const hx_real x4 = (x * x) * (x * x);
-  return hx_rt_poly8(c, x) + (x4 * x4) * ((c[8] + c[9] * x) + (x * x) * (c[10] + c[11] * x));
+  return hx_rt_poly8(c, x) + (x4 * x4) * (c[8] + c[9] * x);
 }
 #endif
 
@@ -189,19 +190,28 @@ static inline void hx_rt_sincos_reduced(const hx_real *q, int n, hx_real *cs) {
 }
 
 /*
- * cs[i] = cos(q[i]) and cs[n + i] = sin(q[i]) for i < n, evaluated once per joint and shared by every
- * kernel a call needs. The direct path is branch-free across joints; one well-predicted branch sends
- * the whole call to the reduced path if any joint is past HX_TRIG_DIRECT (or NaN).
+ * cs[i] = cos(q[i]) and cs[n + i] = sin(q[i]) for first <= i < first + count; the other entries are
+ * left as they are (a kernel that reads no other joint is given only these). Evaluated once per joint
+ * and shared by every kernel a call needs. The direct path is branch-free across joints; one
+ * well-predicted branch sends the whole call to the reduced path (all n joints) if any joint of the
+ * span is past HX_TRIG_DIRECT (or NaN). A joint fewer saves its ~25 multiply-adds, which in a call as
+ * short as the leg mass matrix compete with the dependency chain for the FMA units (leg M 23 -> 19 ns,
+ * docs/benchmarks.md).
  */
-static HX_RT_HOT_INLINE void hx_rt_sincos(const hx_real *q, int n, hx_real *cs) {
+static HX_RT_HOT_INLINE void hx_rt_sincos_span(const hx_real *q, int n, int first, int count, hx_real *cs) {
   int i, far = 0;
-  for (i = 0; i < n; ++i) {
+  for (i = first; i < first + count; ++i) {
     const hx_real x = q[i], u = x * x;
     cs[n + i] = x + (x * u) * hx_rt_direct_poly(hx_rt_direct_sin_c, u);
     cs[i] = 1 + u * hx_rt_direct_poly(hx_rt_direct_cos_c, u);
     far |= !(hx_fabs(x) <= HX_TRIG_DIRECT);
   }
   if (far) hx_rt_sincos_reduced(q, n, cs);
+}
+
+/* hx_rt_sincos_span over all n joints. */
+static HX_RT_HOT_INLINE void hx_rt_sincos(const hx_real *q, int n, hx_real *cs) {
+  hx_rt_sincos_span(q, n, 0, n, cs);
 }
 
 #ifdef __cplusplus

@@ -19,7 +19,7 @@ from __future__ import annotations
 import mpmath as mp
 
 RADIUS = "3.1416"                              # HX_TRIG_DIRECT
-TERMS = {"double": (10, 11), "float": (6, 7)}  # coefficients of P and Q per precision
+TERMS = {"double": (10, 10), "float": (6, 7)}  # coefficients of P and Q per precision
 
 
 def fit(kind: str, terms: int, radius, nodes: int = 300, rounds: int = 25):

@@ -39,12 +39,28 @@ def _overflow_bounds(f, fn: SymbolicFunction, real: str) -> tuple[bool, int | No
     return False, free_input_exponent(f, unit, real)
 
 
+def _joints_read(f, fn: SymbolicFunction) -> tuple[int, ...]:
+    """Joints whose (cos, sin) entries of the "cs" input some output depends on, from the structural
+    sparsity of CasADi's Jacobian (e.g. the mass matrix does not depend on the first joint); () for a
+    kernel without that input."""
+    if not fn.inputs or fn.inputs[0].name != "cs":
+        return ()
+    n = len(fn.inputs[0].entries) // 2
+    read = set()
+    for k in range(f.n_out()):
+        sp = f.jac_sparsity(k, 0)
+        col = sp.colind()
+        read |= {c % n for c in range(sp.size2()) if col[c + 1] > col[c]}
+    return tuple(sorted(read))
+
+
 def _spec(fn: SymbolicFunction, c_name: str, model: str | None, real: str) -> KernelSpec:
     f = to_casadi(fn, c_name)
     return KernelSpec(c_name, fn.name, fn.doc, model,
                       tuple(PortSpec(p.name, len(p.entries), p.doc) for p in fn.inputs),
                       tuple(PortSpec(p.name, len(p.entries), p.doc) for p in fn.outputs),
-                      op_count(f), kernel_body(f, real), *_overflow_bounds(f, fn, real))
+                      op_count(f), kernel_body(f, real), *_overflow_bounds(f, fn, real),
+                      joints_read=_joints_read(f, fn))
 
 
 def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, precision: str = "double") -> GenerationResult:

@@ -58,6 +58,7 @@ class KernelSpec:
     body: str
     bounded: bool = False   # a polynomial of the joints' cos/sin only: finite for every finite input
     input_limit: int | None = None   # polynomial: inputs other than cos/sin below 2^input_limit cannot overflow it
+    joints_read: tuple[int, ...] = ()   # leg kernels: joints whose cos/sin the kernel reads
 
 
 def c_literal(x: float, real: str = "double") -> str:
@@ -131,6 +132,8 @@ def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: li
         "kernel_kinds": KERNEL_ORDER,
         "bounded": _bounded_kinds(kernels),
         "input_limit": _input_limits(kernels),
+        "sincos_span": _sincos_spans(robot, kernels),
+        "mounts_z_up": all(leg.mount.alpha.radians == 0 for leg in robot.legs),
         "facets": facets,
         "kernels": kernels,
         "robot_kernel": next(k for k in kernels if k.kind == "robot_inverse_dynamics"),
@@ -156,6 +159,17 @@ def _input_limits(kernels: list[KernelSpec]) -> dict[str, int | None]:
     for kind in [*KERNEL_ORDER, "robot_inverse_dynamics"]:
         limits = [k.input_limit for k in kernels if k.kind == kind]
         out[kind] = min(limits) - 2 if limits and None not in limits and min(limits) >= 2 else None
+    return out
+
+
+def _sincos_spans(robot: Robot, kernels: list[KernelSpec]) -> dict[str, tuple[int, int]]:
+    """Per leg-kernel kind: (first joint, count), the contiguous joints whose cos/sin some model's
+    kernel of that kind reads. The wrapper evaluates only those (the leg mass matrix and kinetic
+    energy do not depend on the first joint, whose axis is fixed in the mount frame)."""
+    out = {}
+    for kind in KERNEL_ORDER:
+        read = {j for k in kernels if k.kind == kind and k.model is not None for j in k.joints_read}
+        out[kind] = (min(read), max(read) - min(read) + 1) if read else (0, robot.leg_dof)
     return out
 
 
