@@ -386,6 +386,9 @@ int hx_leg_forward_dynamics(int leg, const hx_real q[HX_LEG_DOF], const hx_real 
   return hx_leave(qdd, HX_LEG_DOF);
 }
 
+/* Reach margins of hx_leg_ik down to -HX_IK_BOUNDARY count as on the boundary (rounding). */
+#define HX_IK_BOUNDARY (64 * HX_REAL_EPSILON)
+
 int hx_leg_ik(int leg, const hx_real p[3], hx_real q[HX_LEG_DOF]) {
   const hx_real *in[1];
   hx_real pm[3], reach[2];
@@ -404,7 +407,9 @@ int hx_leg_ik(int leg, const hx_real p[3], hx_real q[HX_LEG_DOF]) {
     hx_rt_zero(q, HX_LEG_DOF);
     return HX_ERR_UNSUPPORTED;
   }
-  if (!(reach[0] >= 0) || !(reach[1] >= 0)) {
+  /* a margin a few units in the last place below zero is the boundary itself (a stretched leg), not
+   * out of reach: the kernel took the root of |margin| */
+  if (!(reach[0] >= -HX_IK_BOUNDARY) || !(reach[1] >= -HX_IK_BOUNDARY)) {
     hx_rt_zero(q, HX_LEG_DOF);
     return HX_ERR_UNREACHABLE;
   }

@@ -160,7 +160,8 @@ int hx_robot_model(const hx_real q[HX_NUM_JOINTS], const hx_real qd[HX_NUM_JOINT
  * Analytic inverse kinematics (Paul's method): joint angles q (rad, wrapped to (-pi, pi]) that put
  * the contact point at p (body frame, m). Branch: the foot on the outward side of the first joint's
  * axis, knee sign from the description's ik_knee (paper_leg: +1). Joint limits are not
- * checked here.
+ * checked here. A point on the boundary of the workspace (leg fully stretched) is reachable, also
+ * when rounding puts it a few units in the last place outside.
  * Returns HX_OK, HX_ERR_NULL, HX_ERR_LEG_INDEX, HX_ERR_NONFINITE_INPUT, HX_ERR_UNREACHABLE, or
  * HX_ERR_UNSUPPORTED when the leg structure has no analytic solution (see docs/).
  */

@@ -18,7 +18,7 @@
  *   hxk_paper_leg_inverse_dynamics                 179  (66, 113, 0, 0, 0, 0)
  *   hxk_paper_leg_forward_dynamics                 197  (70, 123, 4, 0, 0, 0)
  *   hxk_paper_leg_model                            227  (77, 146, 0, 4, 0, 0)
- *   hxk_paper_leg_ik                                37  (11, 11, 0, 2, 11, 2)
+ *   hxk_paper_leg_ik                                47  (14, 12, 4, 3, 11, 3)
  *   hxk_robot_inverse_dynamics                    2116  (867, 1249, 0, 0, 0, 0)
  */
 #include <math.h>
@@ -1399,13 +1399,13 @@ int hxk_paper_leg_model(const hx_real **arg, hx_real **res) {
 
 /*
  * hxk_paper_leg_ik: analytic inverse kinematics (Paul's method) (leg model "paper_leg", mount frame).
- * 37 ops: 11 add/sub, 11 mul, 0 div, 2 neg, 11 trig, 2 sqrt.
+ * 47 ops: 14 add/sub, 12 mul, 4 div, 3 neg, 11 trig, 3 sqrt.
  *   in  arg[0] p        [3] contact point, mount frame (m)
  *   out res[0] q        [3] rad
  *   out res[1] reach    [2] >= 0 when reachable
  */
 int hxk_paper_leg_ik(const hx_real **arg, hx_real **res) {
-  hx_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  hx_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10;
   a00=0.;
   a01=arg[0][0];
   a02=hx_sq(a01);
@@ -1422,43 +1422,54 @@ int hxk_paper_leg_ik(const hx_real **arg, hx_real **res) {
   a03=atan2(a03,a00);
   res[0][0]=a03;
   a03=2.9999999999999999e-01;
-  a00=1.;
-  a01=8.3333333333333339e+00;
-  a07=-5.0000000000000003e-02;
+  a00=-1.;
+  a01=-1.0833333333333333e+00;
+  a07=8.3333333333333339e+00;
+  a02=(a07*a02);
+  a01=(a01+a02);
+  a04=(a07*a04);
+  a02=5.0000000000000003e-02;
   a08=arg[0][2];
-  a07=(a07-a08);
-  a08=hx_sq(a07);
-  a09=(a01*a08);
-  a10=(a01*a04);
-  a11=-1.0833333333333333e+00;
-  a01=(a01*a02);
-  a11=(a11+a01);
-  a10=(a10+a11);
-  a09=(a09+a10);
-  a10=hx_sq(a09);
-  a00=(a00-a10);
-  a10=sqrt(a00);
-  a03=(a03*a10);
-  a11=2.5000000000000000e+00;
-  a08=(a11*a08);
-  a04=(a11*a04);
-  a01=-1.2500000000000000e-01;
-  a11=(a11*a02);
-  a01=(a01+a11);
+  a02=(a02+a08);
+  a02=hx_sq(a02);
+  a02=(a07*a02);
+  a02=(a04+a02);
+  a02=(a01+a02);
+  a02=hx_sq(a02);
+  a00=(a00+a02);
+  a00=fabs(a00);
+  a02=sqrt(a00);
+  a09=(a03*a02);
+  a10=-5.0000000000000003e-02;
+  a10=(a10-a08);
+  a08=hx_sq(a10);
+  a07=(a07*a08);
   a04=(a04+a01);
-  a08=(a08+a04);
-  a03=atan2(a03,a08);
-  a07=atan2(a07,a06);
-  a03=(a03-a07);
-  a07=sin(a03);
-  a07=(-a07);
-  a03=cos(a03);
-  a07=atan2(a07,a03);
-  res[0][1]=a07;
+  a07=(a07+a04);
+  a04=hx_sq(a07);
+  a00=(a04+a00);
+  a00=sqrt(a00);
+  a09=(a09/a00);
+  a01=2.0000000000000001e-01;
+  a03=(a03*a07);
+  a03=(a03/a00);
+  a01=(a01+a03);
+  a09=atan2(a09,a01);
+  a10=atan2(a10,a06);
+  a09=(a09-a10);
+  a10=sin(a09);
+  a10=(-a10);
+  a09=cos(a09);
   a10=atan2(a10,a09);
-  res[0][2]=a10;
+  res[0][1]=a10;
+  a02=(a02/a00);
+  a07=(a07/a00);
+  a02=atan2(a02,a07);
+  res[0][2]=a02;
   res[1][0]=a05;
-  res[1][1]=a00;
+  a05=1.;
+  a05=(a05-a04);
+  res[1][1]=a05;
   return 0;
 }
 

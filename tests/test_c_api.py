@@ -79,6 +79,24 @@ def test_ik_unreachable_and_round_trip(paper):
         assert np.allclose(q, stand, atol=1e-12)
 
 
+def test_ik_of_a_stretched_leg_is_the_boundary_not_out_of_reach(paper):
+    """The foot of a fully stretched leg is on the workspace boundary: rounding can put its knee margin
+    a few ulps below zero, which must still solve (knee straight); a millimetre further must not."""
+    _, _, lib = paper
+    worst = 0.0
+    for hip in np.radians(np.linspace(-40.0, 40.0, 17)):
+        for thigh in np.radians(np.linspace(-60.0, 30.0, 19)):
+            for leg in range(lib.num_legs):
+                q = lib.leg_ik(leg, lib.leg_fk(leg, np.array([hip, thigh, 0.0])))   # raises unless HX_OK
+                worst = max(worst, float(np.max(np.abs(q - [hip, thigh, 0.0]))))
+    assert worst < 1e-6   # a straight knee is where IK is ill-conditioned: |dq| ~ sqrt(ulp)
+    stretched = lib.leg_fk(0, np.array([0.0, 0.0, 0.0]))
+    hip = lib.leg_fk(0, np.array([0.0, 0.0, np.pi]))   # knee folded back: a point near the hip
+    beyond = stretched + 1e-3 * (stretched - hip) / np.linalg.norm(stretched - hip)
+    status, (q,) = lib.call("hx_leg_ik", 0, beyond)
+    assert status == HX_ERR_UNREACHABLE and not q.any()
+
+
 def test_ik_unsupported_structure(quadruped):
     _, _, lib = quadruped
     status, (q,) = lib.call("hx_leg_ik", 0, np.array([0.3, 0.1, -0.3]))

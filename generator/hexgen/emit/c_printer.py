@@ -16,7 +16,7 @@ _OP_CLASSES = {
     "add": ("OP_ADD", "OP_SUB"),
     "mul": ("OP_MUL", "OP_TWICE", "OP_SQ"),
     "div": ("OP_DIV", "OP_INV"),
-    "neg": ("OP_NEG",),
+    "neg": ("OP_NEG", "OP_FABS"),   # sign changes: negation and absolute value
     "trig": ("OP_SIN", "OP_COS", "OP_TAN", "OP_ATAN2", "OP_ACOS", "OP_ASIN", "OP_ATAN"),
     "sqrt": ("OP_SQRT",),
 }
@@ -88,7 +88,7 @@ def kernel_body(f: ca.Function, real: str = "double") -> str:
     body = m.group(1)
     body = _ARG.sub(r"arg[\1][\2]", body)
     body = _RES.sub(r"res[\1][\2]=", body)
-    body = body.replace("casadi_real", "hx_real").replace("casadi_sq(", "hx_sq(")
+    body = body.replace("casadi_real", "hx_real").replace("casadi_sq(", "hx_sq(").replace("casadi_fabs(", "fabs(")
     if "casadi_" in body or re.search(r"\bw\[|\biw\b", body):
         raise RuntimeError(f"{f.name()}: kernel uses a CasADi helper or workspace the printer does not map")
     if real == "float":

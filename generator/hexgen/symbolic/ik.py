@@ -6,7 +6,11 @@ the pitch axes (r_2, b_3, r_3, contact b and r) are allowed. That covers the pap
 
 Branches: theta_1 puts the foot on the positive-x side of the coxa (foot in front of the hip axis);
 ``ik_knee`` = +1 takes the positive root of the planar knee angle, -1 the negative.
-Outputs q (wrapped to (-pi, pi]) and two reach margins that must be >= 0 for the point to be reachable.
+Outputs q (wrapped to (-pi, pi]) and two reach margins that are >= 0 for a reachable point. The roots
+are taken of |margin|: a point on the boundary (leg fully stretched, or the foot on the coxa's
+cylinder) can come out a few units in the last place negative by rounding, and the wrapper accepts
+margins down to -64 epsilon as the boundary itself; further out, the wrapper reports it unreachable
+and the angles are not used.
 """
 
 from __future__ import annotations
@@ -37,14 +41,14 @@ def inverse_kinematics(model: LegModel, p) -> tuple[sp.Matrix, sp.Matrix]:
     y1 = -s_alpha * lateral                               # foot's y in frame 1 (constant)
     rho2 = p[0] ** 2 + p[1] ** 2
     reach_coxa = rho2 - y1 ** 2
-    x1 = sp.sqrt(reach_coxa)
+    x1 = sp.sqrt(sp.Abs(reach_coxa))
     theta1 = sp.atan2(p[1], p[0]) - sp.atan2(y1, x1)
     u = x1 - exact(j2.d)
     v = s_alpha * (p[2] - exact(j1.r) - exact(j2.b))
     a, cl = exact(j3.d), exact(c.d)
     d_cos = (u ** 2 + v ** 2 - a ** 2 - cl ** 2) / (2 * a * cl)
     reach_knee = 1 - d_cos ** 2
-    phi3 = model.ik_knee * sp.atan2(sp.sqrt(reach_knee), d_cos)
+    phi3 = model.ik_knee * sp.atan2(sp.sqrt(sp.Abs(reach_knee)), d_cos)
     phi2 = sp.atan2(v, u) - sp.atan2(cl * sp.sin(phi3), a + cl * sp.cos(phi3))
     theta2 = phi2 - _angle(j3.gamma)
     theta3 = phi3 - _angle(c.gamma)
