@@ -53,8 +53,10 @@ struct RobotState {
 std::vector<double> g_sink(64);
 double now() { return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
-double timer_overhead() {
-  std::vector<double> t(20000);
+// Median cost of an empty timed region. Measured again right before every timed pass (the VM's clock
+// cost drifts by several ns between seconds, which is a quarter of a leg M call).
+double timer_overhead(int samples = 2000) {
+  std::vector<double> t(samples);
   for (auto &x : t) { double a = now(); x = now() - a; }
   std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
   return t[t.size() / 2];
@@ -132,7 +134,6 @@ int main(int argc, char **argv) {
   int32_t perm[kJ];  // our joint k is Pinocchio's velocity index 6 + perm[k] (it orders URDF branches its own way)
   in.read((char *)perm, sizeof perm);
   if (!in) { std::fprintf(stderr, "short states file\n"); return 2; }
-  const double overhead = timer_overhead();
   const double g[3] = {0, 0, -9.81}, zero3[3] = {0, 0, 0};
   std::vector<std::unique_ptr<Job>> out;
   double buf[256], buf2[64];
@@ -258,17 +259,22 @@ int main(int argc, char **argv) {
   for (int r = 0; r < 3; ++r)
     for (auto &job : out) job->loop_pass();
   for (auto &job : out) job->passes.clear();
+  std::vector<double> overheads;
   for (int r = 0; r < repeats; ++r)
-    for (auto &job : out) job->timed_pass(overhead);
+    for (auto &job : out) {
+      const double o = timer_overhead();
+      overheads.push_back(o);
+      job->timed_pass(o);
+    }
   for (int r = 0; r < repeats; ++r)
     for (auto &job : out) job->loop_pass();
   for (const auto &job : out) {
     std::printf("{\"contender\": \"%s\", \"function\": \"%s\", \"median_ns\": %.2f, \"p99_ns\": %.2f, \"max_abs_err\": %.3e, "
                 "\"samples\": %d, \"repeats\": %d, \"timer_overhead_ns\": %.2f, \"loop_mean_ns\": %.2f}\n",
                 job->contender.c_str(), job->function.c_str(), percentile(job->times, 0.5), percentile(job->times, 0.99),
-                job->max_err, job->n, repeats, overhead, percentile(job->passes, 0.5));
+                job->max_err, job->n, repeats, percentile(overheads, 0.5), percentile(job->passes, 0.5));
   }
-  std::fprintf(stderr, "sink %g\n", g_sink[0]);
+  std::fprintf(stderr, "sink %g; timer overhead %.1f-%.1f ns over the passes\n", g_sink[0], percentile(overheads, 0), percentile(overheads, 1));
   mj_deleteData(dl); mj_deleteData(dr); mj_deleteModel(mleg); mj_deleteModel(mrob);
   return 0;
 }
