@@ -48,6 +48,7 @@ bench: $(PY)
 	$(PY) benchmarks/generation.py
 	$(PY) benchmarks/plot_generation.py
 	$(PY) benchmarks/dynamics_bench.py
+	$(PY) benchmarks/plot_dynamics.py
 	$(PY) benchmarks/textbook_rnea.py
 	$(PY) benchmarks/fdp_bench.py
 	$(PY) benchmarks/fdp_reduction.py
