@@ -67,6 +67,11 @@ static int hx_kernel_forward_dynamics(int model, const hx_real **arg, hx_real **
   return hxk_paper_leg_forward_dynamics(arg, res);
 }
 
+static int hx_kernel_kinematics(int model, const hx_real **arg, hx_real **res) {
+  (void)model;
+  return hxk_paper_leg_kinematics(arg, res);
+}
+
 static int hx_kernel_model(int model, const hx_real **arg, hx_real **res) {
   (void)model;
   return hxk_paper_leg_model(arg, res);
@@ -163,13 +168,37 @@ static void hx_columns_to_body(const hx_mount_t *m, const hx_real *Jm, hx_real *
   }
 }
 
-/* The fused kernel of one leg whose inputs are already checked; results in the body frame. */
+/* Contact point, Jacobian and Jdot qd of a kernel (mount frame) into the body frame. */
+static void hx_kinematics_to_body(const hx_mount_t *m, const hx_real *pm, const hx_real *Jm, const hx_real *am,
+                                  hx_real *p, hx_real *J, hx_real *jdot_qd) {
+  hx_to_body(m, pm, p, 1);
+  hx_columns_to_body(m, Jm, J);
+  hx_to_body(m, am, jdot_qd, 0);
+}
+
+/* The fused kinematics kernel of one leg whose inputs are already checked; results in the body frame. */
+static void hx_leg_kinematics_unchecked(int leg, const hx_real *q, const hx_real *qd, hx_leg_kinematics_t *out) {
+  const hx_mount_t *m = &hx_mounts[leg];
+  const hx_real *in[2];
+  hx_real cs[2 * HX_LEG_DOF], pm[3], Jm[3 * HX_LEG_DOF], am[3];
+  hx_real *res[3];
+  hx_rt_sincos(q, HX_LEG_DOF, cs); /* one shared sincos per joint */
+  in[0] = cs;
+  in[1] = qd;
+  res[0] = pm;
+  res[1] = Jm;
+  res[2] = am;
+  (void)hx_kernel_kinematics(m->model, in, res);
+  hx_kinematics_to_body(m, pm, Jm, am, out->p, out->J, out->jdot_qd);
+}
+
+/* The fused model kernel of one leg whose inputs are already checked; results in the body frame. */
 static void hx_leg_model_unchecked(int leg, const hx_real *q, const hx_real *qd, const hx_real *g, hx_leg_model_t *out) {
   const hx_mount_t *m = &hx_mounts[leg];
   const hx_real *in[3];
   hx_real cs[2 * HX_LEG_DOF], gm[3], pm[3], Jm[3 * HX_LEG_DOF], am[3];
   hx_real *res[5];
-  hx_rt_sincos(q, HX_LEG_DOF, cs);
+  hx_rt_sincos(q, HX_LEG_DOF, cs); /* one shared sincos per joint */
   hx_to_mount(m, g, gm, 0);
   in[0] = cs;
   in[1] = qd;
@@ -180,9 +209,39 @@ static void hx_leg_model_unchecked(int leg, const hx_real *q, const hx_real *qd,
   res[3] = out->M;
   res[4] = out->h;
   (void)hx_kernel_model(m->model, in, res);
-  hx_to_body(m, pm, out->p, 1);
-  hx_columns_to_body(m, Jm, out->J);
-  hx_to_body(m, am, out->jdot_qd, 0);
+  hx_kinematics_to_body(m, pm, Jm, am, out->p, out->J, out->jdot_qd);
+}
+
+int hx_leg_kinematics(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_LEG_DOF], hx_leg_kinematics_t *out) {
+  int status;
+  int checked; /* 1 when some input is not below 2^506: the results are then checked */
+  if ((hx_real *)out == NULL) return HX_ERR_NULL;
+  if ((status = hx_entry_status(leg, q == NULL || qd == NULL)) != HX_OK)
+    return hx_fail((hx_real *)out, (int)(sizeof *out / sizeof(hx_real)), status);
+  /* inputs below 2^506: the kernel provably stays finite (hexgen.emit.bounds), results unchecked */
+  checked = !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_below(qd, HX_LEG_DOF, HX_RT_POW2_BITS(506)));
+  if (checked && !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF)))
+    return hx_fail((hx_real *)out, (int)(sizeof *out / sizeof(hx_real)), HX_ERR_NONFINITE_INPUT);
+  hx_leg_kinematics_unchecked(leg, q, qd, out);
+  return checked ? hx_leave((hx_real *)out, (int)(sizeof *out / sizeof(hx_real))) : HX_OK;
+}
+
+int hx_robot_kinematics(const hx_real q[HX_NUM_JOINTS], const hx_real qd[HX_NUM_JOINTS],
+                        hx_leg_kinematics_t out[HX_NUM_LEGS]) {
+  const int n_out = (int)(HX_NUM_LEGS * sizeof *out / sizeof(hx_real));
+  int status, leg;
+  int checked; /* 1 when some input is not below 2^506: the results are then checked */
+  if ((hx_real *)out == NULL) return HX_ERR_NULL;
+  if ((status = hx_entry_status(0, q == NULL || qd == NULL)) != HX_OK)
+    return hx_fail((hx_real *)out, n_out, status);
+  /* inputs below 2^506: the kernel provably stays finite (hexgen.emit.bounds), results unchecked */
+  checked = !(hx_rt_all_finite(q, HX_NUM_JOINTS) & hx_rt_all_below(qd, HX_NUM_JOINTS, HX_RT_POW2_BITS(506)));
+  if (checked && !(hx_rt_all_finite(q, HX_NUM_JOINTS) & hx_rt_all_finite(qd, HX_NUM_JOINTS)))
+    return hx_fail((hx_real *)out, n_out, HX_ERR_NONFINITE_INPUT);
+  for (leg = 0; leg < HX_NUM_LEGS; ++leg) {
+    hx_leg_kinematics_unchecked(leg, q + leg * HX_LEG_DOF, qd + leg * HX_LEG_DOF, &out[leg]);
+  }
+  return checked ? hx_leave((hx_real *)out, n_out) : HX_OK;
 }
 
 int hx_leg_model(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_LEG_DOF], const hx_real g[3],

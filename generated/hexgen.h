@@ -131,7 +131,30 @@ int hx_leg_forward_dynamics(int leg, const hx_real q[HX_LEG_DOF], const hx_real 
                             const hx_real tau[HX_LEG_DOF], const hx_real g[3], const hx_real f[3],
                             hx_real qdd[HX_LEG_DOF]);
 
-/* Everything a control step needs from one leg, in the body frame (see hx_leg_model). */
+/* The contact point's kinematics of one leg, in the body frame (see hx_leg_kinematics). */
+typedef struct {
+  hx_real p[3];                          /* contact point (m) */
+  hx_real J[3 * HX_LEG_DOF];             /* contact Jacobian, row-major (m/rad) */
+  hx_real jdot_qd[3];                    /* Jdot qd (m/s^2), body fixed */
+} hx_leg_kinematics_t;
+
+/*
+ * hx_leg_fk, hx_leg_jacobian and hx_leg_jdot_qd in one call sharing one sincos per joint and one
+ * kernel. Same frames, units and signs as those functions.
+ * Returns HX_OK, HX_ERR_NULL, HX_ERR_LEG_INDEX, HX_ERR_NONFINITE_INPUT or HX_ERR_NONFINITE_OUTPUT.
+ */
+int hx_leg_kinematics(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_LEG_DOF], hx_leg_kinematics_t *out);
+
+/*
+ * hx_leg_kinematics for every leg at once (q, qd leg-major): what hx_control_step needs from the
+ * model (its torques come from hx_robot_inverse_dynamics, so it needs no M or H).
+ * Returns HX_OK, HX_ERR_NULL, HX_ERR_NONFINITE_INPUT or HX_ERR_NONFINITE_OUTPUT (all outputs zeroed).
+ */
+int hx_robot_kinematics(const hx_real q[HX_NUM_JOINTS], const hx_real qd[HX_NUM_JOINTS],
+                        hx_leg_kinematics_t out[HX_NUM_LEGS]);
+
+/* Everything a computed-torque step in joint space needs from one leg, in the body frame (see
+ * hx_leg_model). */
 typedef struct {
   hx_real p[3];                          /* contact point (m) */
   hx_real J[3 * HX_LEG_DOF];             /* contact Jacobian, row-major (m/rad) */
@@ -150,7 +173,8 @@ int hx_leg_model(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_LEG_D
                  hx_leg_model_t *out);
 
 /*
- * hx_leg_model for every leg at once (q, qd leg-major): what one control step needs from the model.
+ * hx_leg_model for every leg at once (q, qd leg-major): the kinematics and the joint-space dynamics
+ * of every leg (hx_control_step itself needs only hx_robot_kinematics).
  * Returns HX_OK, HX_ERR_NULL, HX_ERR_NONFINITE_INPUT or HX_ERR_NONFINITE_OUTPUT (all outputs zeroed).
  */
 int hx_robot_model(const hx_real q[HX_NUM_JOINTS], const hx_real qd[HX_NUM_JOINTS], const hx_real g[3],

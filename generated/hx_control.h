@@ -85,7 +85,7 @@ typedef struct {
 
 /* Caller-provided scratch memory (no heap; one per concurrent caller). */
 typedef struct {
-  hx_leg_model_t model[HX_NUM_LEGS];
+  hx_leg_kinematics_t kinematics[HX_NUM_LEGS];
   hx_real jacobians[HX_NUM_LEGS * 3 * HX_LEG_DOF];
   hx_real feet[3 * HX_NUM_LEGS];
   hx_real correction[3 * HX_NUM_LEGS];   /* Eq. 36 feedback terms kv (xd_d - xd) + kp (x_d - x) */

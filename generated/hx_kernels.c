@@ -17,6 +17,7 @@
  *   hxk_paper_leg_bias                             117  (39, 77, 0, 1, 0, 0)
  *   hxk_paper_leg_inverse_dynamics                 179  (66, 113, 0, 0, 0, 0)
  *   hxk_paper_leg_forward_dynamics                 197  (70, 123, 4, 0, 0, 0)
+ *   hxk_paper_leg_kinematics                       113  (35, 75, 0, 3, 0, 0)
  *   hxk_paper_leg_model                            227  (77, 146, 0, 4, 0, 0)
  *   hxk_paper_leg_ik                                47  (14, 12, 4, 3, 11, 3)
  *   hxk_robot_inverse_dynamics                    2116  (867, 1249, 0, 0, 0, 0)
@@ -1079,6 +1080,166 @@ int hxk_paper_leg_forward_dynamics(const hx_real **arg, hx_real **res) {
   res[1][0]=a02;
   res[1][1]=a14;
   res[1][2]=a00;
+  return 0;
+}
+
+/*
+ * hxk_paper_leg_kinematics: the contact point's p, J and Jdot qd sharing one evaluation (what the control step uses) (leg model "paper_leg", mount frame).
+ * 113 ops: 35 add/sub, 75 mul, 0 div, 3 neg, 0 trig, 0 sqrt.
+ *   in  arg[0] cs       [6] cos(q_i) then sin(q_i) of the joint angles (the wrapper evaluates them)
+ *   in  arg[1] qd       [3] joint rates (rad/s)
+ *   out res[0] p        [3] contact point, mount frame (m)
+ *   out res[1] J        [9] mount frame (m/rad)
+ *   out res[2] a        [3] Jdot qd, mount frame (m/s^2)
+ */
+int hxk_paper_leg_kinematics(const hx_real **arg, hx_real **res) {
+  hx_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  hx_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  hx_real a24, a25, a26, a27;
+  a00=2.0000000000000001e-01;
+  a01=arg[0][0];
+  a02=arg[0][1];
+  a03=(a01*a02);
+  a04=(a00*a03);
+  a05=2.9999999999999999e-01;
+  a06=arg[0][2];
+  a07=(a06*a03);
+  a08=arg[0][5];
+  a09=arg[0][4];
+  a10=(a09*a01);
+  a11=(a08*a10);
+  a07=(a07-a11);
+  a11=(a05*a07);
+  a04=(a04+a11);
+  res[0][0]=a04;
+  a11=arg[0][3];
+  a12=(a02*a11);
+  a13=(a00*a12);
+  a14=(a06*a12);
+  a15=(a09*a11);
+  a16=(a08*a15);
+  a14=(a14-a16);
+  a16=(a05*a14);
+  a13=(a13+a16);
+  res[0][1]=a13;
+  a16=-5.0000000000000003e-02;
+  a17=-2.0000000000000001e-01;
+  a18=(a17*a09);
+  a16=(a16+a18);
+  a18=(a08*a02);
+  a19=(a09*a06);
+  a18=(a18+a19);
+  a19=(a05*a18);
+  a19=(a16-a19);
+  res[0][2]=a19;
+  a20=(-a13);
+  res[1][0]=a20;
+  a20=5.0000000000000003e-02;
+  a20=(a20+a19);
+  a21=(a01*a20);
+  res[1][1]=a21;
+  a19=(a19-a16);
+  a16=(a01*a19);
+  res[1][2]=a16;
+  res[1][3]=a04;
+  a20=(a11*a20);
+  res[1][4]=a20;
+  a19=(a11*a19);
+  res[1][5]=a19;
+  a19=0.;
+  res[1][6]=a19;
+  a19=(a01*a04);
+  a20=(a11*a13);
+  a19=(a19+a20);
+  a19=(-a19);
+  res[1][7]=a19;
+  a19=(a17*a03);
+  a19=(a19+a04);
+  a19=(a01*a19);
+  a04=(a17*a12);
+  a04=(a04+a13);
+  a04=(a11*a04);
+  a19=(a19+a04);
+  a19=(-a19);
+  res[1][8]=a19;
+  a19=-2.9999999999999999e-01;
+  a04=arg[1][0];
+  a13=(a09*a04);
+  a20=(a08*a13);
+  a04=(a04*a02);
+  a16=(a06*a04);
+  a20=(a20-a16);
+  a16=hx_sq(a20);
+  a16=(a19*a16);
+  a21=arg[1][1];
+  a22=arg[1][2];
+  a23=(a21+a22);
+  a24=hx_sq(a23);
+  a24=(a19*a24);
+  a25=(a00*a08);
+  a25=(a25*a13);
+  a25=(a04*a25);
+  a26=hx_sq(a21);
+  a26=(a17*a26);
+  a27=hx_sq(a04);
+  a27=(a17*a27);
+  a26=(a26+a27);
+  a27=(a06*a26);
+  a25=(a25+a27);
+  a24=(a24+a25);
+  a16=(a16+a24);
+  a07=(a07*a16);
+  a03=(a03*a08);
+  a10=(a06*a10);
+  a03=(a03+a10);
+  a10=(a00*a06);
+  a10=(a10*a13);
+  a10=(a04*a10);
+  a26=(a08*a26);
+  a10=(a10-a26);
+  a26=(a06*a13);
+  a24=(a08*a04);
+  a26=(a26+a24);
+  a24=(a05*a26);
+  a20=(a20*a24);
+  a10=(a10-a20);
+  a03=(a03*a10);
+  a07=(a07-a03);
+  a03=(a21*a13);
+  a17=(a17*a03);
+  a00=(a00*a21);
+  a00=(a00*a13);
+  a17=(a17-a00);
+  a05=(a05*a23);
+  a05=(a05*a26);
+  a17=(a17-a05);
+  a22=(a22*a26);
+  a03=(a06*a03);
+  a21=(a21*a04);
+  a21=(a08*a21);
+  a03=(a03+a21);
+  a22=(a22+a03);
+  a19=(a19*a22);
+  a17=(a17+a19);
+  a11=(a11*a17);
+  a07=(a07-a11);
+  res[2][0]=a07;
+  a14=(a14*a16);
+  a01=(a01*a17);
+  a12=(a12*a08);
+  a15=(a06*a15);
+  a12=(a12+a15);
+  a12=(a12*a10);
+  a01=(a01-a12);
+  a14=(a14+a01);
+  res[2][1]=a14;
+  a09=(a09*a08);
+  a06=(a06*a02);
+  a09=(a09-a06);
+  a09=(a09*a10);
+  a18=(a18*a16);
+  a09=(a09-a18);
+  res[2][2]=a09;
   return 0;
 }
 

@@ -28,6 +28,7 @@ int hxk_paper_leg_kinetic_energy(const hx_real **arg, hx_real **res);  /* 53 ops
 int hxk_paper_leg_bias(const hx_real **arg, hx_real **res);  /* 117 ops */
 int hxk_paper_leg_inverse_dynamics(const hx_real **arg, hx_real **res);  /* 179 ops */
 int hxk_paper_leg_forward_dynamics(const hx_real **arg, hx_real **res);  /* 197 ops */
+int hxk_paper_leg_kinematics(const hx_real **arg, hx_real **res);  /* 113 ops */
 int hxk_paper_leg_model(const hx_real **arg, hx_real **res);  /* 227 ops */
 int hxk_paper_leg_ik(const hx_real **arg, hx_real **res);  /* 47 ops */
 int hxk_robot_inverse_dynamics(const hx_real **arg, hx_real **res);  /* 2116 ops */

@@ -136,6 +136,30 @@ def test_fused_model_against_the_reference(any_robot):
     assert status == HX_ERR_LEG_INDEX and not out.any()
 
 
+def test_fused_kinematics_against_the_reference(any_robot):
+    """hx_leg_kinematics / hx_robot_kinematics give FK, J and Jdot qd of the NumPy reference in one call."""
+    from hexgen.check.reference import LegReference
+    robot, _, lib = any_robot
+    rng = np.random.default_rng(9)
+    n = robot.leg_dof
+    Q, QD = rng.uniform(-1, 1, n * robot.num_legs), rng.normal(0, 2, n * robot.num_legs)
+    fused = lib.robot_kinematics(Q, QD)
+    for j, leg in enumerate(robot.legs):
+        ref = LegReference(leg)
+        q, qd = Q[j * n:(j + 1) * n], QD[j * n:(j + 1) * n]
+        single = lib.leg_kinematics(j, q, qd)
+        want = {"p": ref.fk(q), "J": ref.jacobian(q), "jdot_qd": ref.contact_acceleration(q, qd, np.zeros(n))}
+        assert sorted(single) == sorted(want)
+        for key, value in want.items():
+            assert np.allclose(fused[j][key], value, rtol=1e-12, atol=1e-13), (j, key)
+            assert np.array_equal(single[key], fused[j][key]), (j, key)
+    Q[4] = np.inf
+    status, (out,) = lib.call("hx_robot_kinematics", Q, QD)
+    assert status == HX_ERR_NONFINITE_INPUT and not out.any()
+    status, (out,) = lib.call("hx_leg_kinematics", -1, Q[:n], QD[:n])
+    assert status == HX_ERR_LEG_INDEX and not out.any()
+
+
 def test_shared_sincos_accuracy_over_wide_angles(paper):
     """The wrappers' own sin/cos (Cody-Waite reduction + polynomials, libm past 1e5 rad) stay at
     round-off against the NumPy reference, including far-wrapped angles and the libm fallback."""

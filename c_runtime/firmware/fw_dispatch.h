@@ -41,6 +41,7 @@ static int fw_run(const hx_vector *v, hx_real *out) {
       return status != HX_OK ? status : hx_leg_fk(v->leg, q, out);   /* FK(IK(p)) against p */
     }
     case 9: return hx_leg_model(v->leg, x, x + n, x + 2 * n, (hx_leg_model_t *)(void *)out);
+    case 14: return hx_leg_kinematics(v->leg, x, x + n, (hx_leg_kinematics_t *)(void *)out);
     case 10:
       return hx_robot_inverse_dynamics(x, x + N, x + 2 * N, x + 3 * N, x + 3 * N + L, x + 3 * N + L + 3,
                                        x + 3 * N + L + 6, x + 3 * N + L + 9, out, out + N);

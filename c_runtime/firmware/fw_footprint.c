@@ -26,6 +26,7 @@ static hx_real output[64];
 #define FW_ENTRY_INVERSE_DYNAMICS
 #define FW_ENTRY_FORWARD_DYNAMICS
 #define FW_ENTRY_IK
+#define FW_ENTRY_LEG_KINEMATICS
 #define FW_ENTRY_LEG_MODEL
 #define FW_ENTRY_ROBOT_INVERSE_DYNAMICS
 #define FW_ENTRY_FDP
@@ -73,6 +74,12 @@ int main(void) {
 #endif
 #if defined(FW_ENTRY_IK)
   status |= hx_leg_ik(0, x, output);
+#endif
+#if defined(FW_ENTRY_LEG_KINEMATICS)
+  {
+    static hx_leg_kinematics_t kinematics;
+    status |= hx_leg_kinematics(0, x, x + 8, &kinematics);
+  }
 #endif
 #if defined(FW_ENTRY_LEG_MODEL)
   {

@@ -105,7 +105,8 @@ class HexgenLibrary:
         self._lib.hx_status_string.restype = ctypes.c_char_p
         self._lib.hx_status_string.argtypes = [ctypes.c_int]
         n, L = self.leg_dof, self.num_legs
-        self._model_size = 3 + 3 * n + 3 + n * n + n     # hx_leg_model_t: p, J, jdot_qd, M, h
+        self._kinematics_size = 3 + 3 * n + 3            # hx_leg_kinematics_t: p, J, jdot_qd
+        self._model_size = self._kinematics_size + n * n + n     # hx_leg_model_t: p, J, jdot_qd, M, h
         # name -> (takes leg index, input sizes, output sizes)
         self._signatures = {
             "hx_leg_fk": (True, (n,), (3,)),
@@ -118,6 +119,8 @@ class HexgenLibrary:
             "hx_leg_forward_dynamics": (True, (n, n, n, 3, 3), (n,)),
             "hx_leg_ik": (True, (3,), (n,)),
             "hx_robot_inverse_dynamics": (False, (n * L, n * L, n * L, 3 * L, 3, 3, 3, 3), (n * L, 6)),
+            "hx_leg_kinematics": (True, (n, n), (self._kinematics_size,)),
+            "hx_robot_kinematics": (False, (n * L, n * L), (self._kinematics_size * L,)),
             "hx_leg_model": (True, (n, n, 3), (self._model_size,)),
             "hx_robot_model": (False, (n * L, n * L, 3), (self._model_size * L,)),
         }
@@ -191,10 +194,23 @@ class HexgenLibrary:
         return self._checked("hx_leg_forward_dynamics", leg, q, qd, tau, g, f)[0]
 
     def _split_model(self, flat):
+        """Flat hx_leg_model_t (or its leading hx_leg_kinematics_t part) -> dict of named arrays."""
         n = self.leg_dof
         cuts = np.cumsum([3, 3 * n, 3, n * n])
         p, J, a, M, h = np.split(flat, cuts)
-        return {"p": p, "J": J.reshape(3, n), "jdot_qd": a, "M": M.reshape(n, n), "h": h}
+        parts = {"p": p, "J": J.reshape(3, n), "jdot_qd": a}
+        if flat.size == self._model_size:
+            parts.update(M=M.reshape(n, n), h=h)
+        return parts
+
+    def leg_kinematics(self, leg, q, qd):
+        """hx_leg_kinematics: dict with p, J, jdot_qd (body frame)."""
+        return self._split_model(self._checked("hx_leg_kinematics", leg, q, qd)[0])
+
+    def robot_kinematics(self, q, qd):
+        """hx_robot_kinematics: one dict per leg."""
+        flat = self._checked("hx_robot_kinematics", q, qd)[0]
+        return [self._split_model(chunk) for chunk in np.split(flat, self.num_legs)]
 
     def leg_model(self, leg, q, qd, g):
         """hx_leg_model: dict with p, J, jdot_qd, M, h (body frame)."""

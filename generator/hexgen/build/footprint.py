@@ -22,11 +22,11 @@ from . import BuildError
 from .cross import Target, _run, build_image
 
 ENTRY_POINTS = ("fk", "jacobian", "jdot_qd", "mass_matrix", "kinetic_energy", "bias", "inverse_dynamics",
-                "forward_dynamics", "ik", "leg_model", "robot_inverse_dynamics", "fdp", "control_step")
+                "forward_dynamics", "ik", "leg_kinematics", "leg_model", "robot_inverse_dynamics", "fdp", "control_step")
 PUBLIC_SYMBOL = {"fk": "hx_leg_fk", "jacobian": "hx_leg_jacobian", "jdot_qd": "hx_leg_jdot_qd",
                  "mass_matrix": "hx_leg_mass_matrix", "kinetic_energy": "hx_leg_kinetic_energy", "bias": "hx_leg_bias",
                  "inverse_dynamics": "hx_leg_inverse_dynamics", "forward_dynamics": "hx_leg_forward_dynamics",
-                 "ik": "hx_leg_ik", "leg_model": "hx_leg_model", "robot_inverse_dynamics": "hx_robot_inverse_dynamics",
+                 "ik": "hx_leg_ik", "leg_kinematics": "hx_leg_kinematics", "leg_model": "hx_leg_model", "robot_inverse_dynamics": "hx_robot_inverse_dynamics",
                  "fdp": "hx_fdp_solve", "control_step": "hx_control_step"}
 HEAP_SYMBOLS = {"malloc", "calloc", "realloc", "free", "_sbrk", "sbrk", "_malloc_r", "_free_r"}
 SOFT_DOUBLE = re.compile(r"<(__aeabi_d\w*|__aeabi_f2d|__aeabi_l2d|__aeabi_ul2d|__aeabi_i2d|__aeabi_ui2d|"

@@ -26,7 +26,7 @@ from .reference import LegReference, RobotReference
 # function ids shared with fw_vectors.c
 FUNCTIONS = ("fk", "jacobian", "jdot_qd", "mass_matrix", "kinetic_energy", "bias", "inverse_dynamics",
              "forward_dynamics", "ik", "leg_model", "robot_inverse_dynamics", "fdp", "control_step",
-             "forward_dynamics_loaded")
+             "forward_dynamics_loaded", "leg_kinematics")
 
 # tolerances per precision: relative for the model (issue 5: 1e-4 in float), absolute for forces/torques
 TOLERANCE = {
@@ -101,6 +101,7 @@ def build_vectors(robot: Robot, host_lib, per_leg: int = 2, robot_cases: int = 6
                     add("ik", j, p, p, host_lib.call("hx_leg_fk", j, q_ik)[1][0])
             model = np.r_[ref.fk(q), ref.jacobian(q).reshape(-1), jd, M.reshape(-1), h]
             add("leg_model", j, np.r_[q, qd, g], model, call("hx_leg_model", q, qd, g)[0])
+            add("leg_kinematics", j, np.r_[q, qd], model[:3 + 3 * n + 3], call("hx_leg_kinematics", q, qd)[0])
     rref = RobotReference(robot)
     for _ in range(robot_cases):
         Q = r32((stand + rng.uniform(-0.3, 0.3, stand.shape)).reshape(-1))

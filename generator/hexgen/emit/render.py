@@ -19,7 +19,7 @@ from ..description.units import Angle
 from .c_printer import OpCount
 
 KERNEL_ORDER = ("fk", "jacobian", "jdot_qd", "mass_matrix", "kinetic_energy", "bias", "inverse_dynamics",
-                "forward_dynamics", "model", "ik")
+                "forward_dynamics", "kinematics", "model", "ik")
 
 # file name -> template name; one template per output file
 OUTPUTS = {
@@ -189,7 +189,7 @@ _WHAT = {
     "hx_kernels.c": "CasADi-generated kernels", "hx_fdp.h": "force distribution API",
     "hx_fdp.c": "force distribution: QP assembly and fallback",
     "hx_control.h": "control step API (operational-space computed torque)",
-    "hx_control.c": "control step: leg models, Eq. 35-36, force distribution, torque limits", "sources.mk": "file list for c_runtime/Makefile", "REPORT.md": "report",
+    "hx_control.c": "control step: leg kinematics, Eq. 35-36, force distribution, torque limits", "sources.mk": "file list for c_runtime/Makefile", "REPORT.md": "report",
 }
 
 

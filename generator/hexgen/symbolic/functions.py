@@ -101,6 +101,10 @@ def leg_model_functions(model: LegModel) -> list[SymbolicFunction]:
                          (_port("qdd", qdd_out, (n, 1), "rad/s^2"), _port("pivots", pivots, (n, 1), "LDL^T pivots of M; all > 0")), defs, seconds),
     ]
     out.append(SymbolicFunction(
+        "kinematics", "the contact point's p, J and Jdot qd sharing one evaluation (what the control step uses)",
+        (Q, QD), (_port("p", p, (3, 1), "contact point, mount frame (m)"), _port("J", J, (3, n), "mount frame (m/rad)"),
+                  _port("a", jdqd, (3, 1), "Jdot qd, mount frame (m/s^2)")), defs, seconds))
+    out.append(SymbolicFunction(
         "model", "everything a control step needs from one leg, sharing one evaluation: p, J, Jdot qd, M, H",
         (Q, QD, G), (_port("p", p, (3, 1), "contact point, mount frame (m)"), _port("J", J, (3, n), "mount frame (m/rad)"),
                      _port("a", jdqd, (3, 1), "Jdot qd, mount frame (m/s^2)"), _port("M", M, (n, n), "kg*m^2"),
