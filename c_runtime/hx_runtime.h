@@ -59,6 +59,11 @@ static inline int hx_rt_all_finite(const hx_real *v, int n) {
   return hx_rt_all_below(v, n, HX_RT_EXPONENT);
 }
 
+/* 1 if all n values are +0 or -0 (the only patterns below 1 without the sign bit), else 0. */
+static inline int hx_rt_all_zero(const hx_real *v, int n) {
+  return hx_rt_all_below(v, n, 1);
+}
+
 /* Set n values to zero; NULL is allowed and ignored. */
 static inline void hx_rt_zero(hx_real *v, int n) {
   int i;

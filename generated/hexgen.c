@@ -62,6 +62,11 @@ static int hx_kernel_inverse_dynamics(int model, const hx_real **arg, hx_real **
   return hxk_paper_leg_inverse_dynamics(arg, res);
 }
 
+static int hx_kernel_inverse_dynamics_free(int model, const hx_real **arg, hx_real **res) {
+  (void)model;
+  return hxk_paper_leg_inverse_dynamics_free(arg, res);
+}
+
 static int hx_kernel_forward_dynamics(int model, const hx_real **arg, hx_real **res) {
   (void)model;
   return hxk_paper_leg_forward_dynamics(arg, res);
@@ -403,11 +408,17 @@ int hx_leg_inverse_dynamics(int leg, const hx_real q[HX_LEG_DOF], const hx_real 
   hx_rt_sincos(q, HX_LEG_DOF, cs); /* one shared sincos per joint */
   in[0] = cs;
   hx_to_mount(&hx_mounts[leg], g, gm, 0);
-  hx_to_mount(&hx_mounts[leg], f, fm, 0);
   in[3] = gm;
-  in[4] = fm;
   res[0] = tau;
-  (void)hx_kernel_inverse_dynamics(hx_mounts[leg].model, in, res);
+  /* an unloaded foot (a swing leg, or no contact force given) takes the kernel without the foot-force
+   * terms: the same torques with ~40 operations fewer (REPORT.md) */
+  if (hx_rt_all_zero(f, 3)) {
+    (void)hx_kernel_inverse_dynamics_free(hx_mounts[leg].model, in, res);
+  } else {
+    hx_to_mount(&hx_mounts[leg], f, fm, 0);
+    in[4] = fm;
+    (void)hx_kernel_inverse_dynamics(hx_mounts[leg].model, in, res);
+  }
   return checked ? hx_leave(tau, HX_LEG_DOF) : HX_OK;
 }
 

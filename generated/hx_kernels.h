@@ -27,6 +27,7 @@ int hxk_paper_leg_mass_matrix(const hx_real **arg, hx_real **res);  /* 31 ops */
 int hxk_paper_leg_kinetic_energy(const hx_real **arg, hx_real **res);  /* 53 ops */
 int hxk_paper_leg_bias(const hx_real **arg, hx_real **res);  /* 117 ops */
 int hxk_paper_leg_inverse_dynamics(const hx_real **arg, hx_real **res);  /* 179 ops */
+int hxk_paper_leg_inverse_dynamics_free(const hx_real **arg, hx_real **res);  /* 137 ops */
 int hxk_paper_leg_forward_dynamics(const hx_real **arg, hx_real **res);  /* 197 ops */
 int hxk_paper_leg_kinematics(const hx_real **arg, hx_real **res);  /* 113 ops */
 int hxk_paper_leg_model(const hx_real **arg, hx_real **res);  /* 227 ops */

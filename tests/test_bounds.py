@@ -88,3 +88,23 @@ def test_polynomials_of_cos_sin_have_no_check_and_others_keep_theirs(paper):
     for name in ("hx_leg_forward_dynamics", "hx_leg_ik"):         # division / square root: always checked
         body = re.search(r"\nint %s\(.*?\n\}\n" % name, text, re.S).group(0)
         assert "HX_RT_POW2_BITS" not in body and "return hx_leave(" in body, name
+
+
+def test_unloaded_inverse_dynamics_shares_the_limit(paper):
+    """f = 0 takes the kernel without foot-force terms; the wrapper's one input limit must hold for it
+    too (the generator takes the smaller of the two kernels' limits)."""
+    _, gen, lib = paper
+    e = _limit(gen, "hx_leg_inverse_dynamics")
+    rng = np.random.default_rng(5)
+    worst, seen_overflow = 0.0, False
+    for _ in range(30):
+        q = rng.uniform(-3.0, 3.0, 3)
+        big = [rng.choice([-1.0, 1.0], 3) * 2.0 ** e * rng.uniform(0.5, 1.0, 3) for _ in range(3)]
+        status, (tau,) = lib.call("hx_leg_inverse_dynamics", 0, q, *big, np.zeros(3))
+        assert status == HX_OK and np.all(np.isfinite(tau)), status
+        worst = max(worst, float(np.max(np.abs(tau))))
+        past = [b * 2.0**20 for b in big]
+        status, (tau,) = lib.call("hx_leg_inverse_dynamics", 0, q, *past, np.zeros(3))
+        assert status == HX_OK and np.all(np.isfinite(tau)) or status == HX_ERR_NONFINITE_OUTPUT and not tau.any()
+        seen_overflow |= status == HX_ERR_NONFINITE_OUTPUT
+    assert worst > 2.0 ** 900 and seen_overflow, worst

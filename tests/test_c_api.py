@@ -160,6 +160,24 @@ def test_fused_kinematics_against_the_reference(any_robot):
     assert status == HX_ERR_LEG_INDEX and not out.any()
 
 
+def test_inverse_dynamics_of_an_unloaded_foot(any_robot):
+    """f = 0 (either sign of zero) takes the kernel without the foot-force terms; it must give the
+    reference's torques, and a force of one subnormal (the loaded kernel) must agree with it."""
+    from hexgen.check.reference import LegReference
+    robot, _, lib = any_robot
+    rng = np.random.default_rng(10)
+    n = robot.leg_dof
+    g = np.array([0.4, -0.1, -9.81])
+    for j, leg in enumerate(robot.legs):
+        ref = LegReference(leg)
+        for _ in range(5):
+            q, qd, qdd = rng.uniform(-1.5, 1.5, n), rng.normal(0, 2, n), rng.normal(0, 5, n)
+            want = ref.inverse_dynamics(q, qd, qdd, g, np.zeros(3))
+            for f in (np.zeros(3), np.array([-0.0, 0.0, -0.0]), np.array([5e-324, 0.0, 0.0])):
+                tau = lib.call("hx_leg_inverse_dynamics", j, q, qd, qdd, g, f)[1][0]
+                assert np.allclose(tau, want, rtol=1e-12, atol=1e-13), (j, f)
+
+
 def test_shared_sincos_accuracy_over_wide_angles(paper):
     """The wrappers' own sin/cos (Cody-Waite reduction + polynomials, libm past 1e5 rad) stay at
     round-off against the NumPy reference, including far-wrapped angles and the libm fallback."""

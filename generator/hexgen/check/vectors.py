@@ -89,6 +89,8 @@ def build_vectors(robot: Robot, host_lib, per_leg: int = 2, robot_cases: int = 6
             add("inverse_dynamics", j, np.r_[q, qd, qdd, g, f], ref.inverse_dynamics(q, qd, qdd, g, f),
                 call("hx_leg_inverse_dynamics", q, qd, qdd, g, f)[0])
             zero = np.zeros(3)
+            add("inverse_dynamics", j, np.r_[q, qd, qdd, g, zero], ref.inverse_dynamics(q, qd, qdd, g, zero),
+                call("hx_leg_inverse_dynamics", q, qd, qdd, g, zero)[0])   # unloaded foot: the kernel without f
             tau_free = r32(ref.inverse_dynamics(q, qd, qdd, g, zero))   # a swing leg: no foot force
             add("forward_dynamics", j, np.r_[q, qd, tau_free, g, zero], ref.forward_dynamics(q, qd, tau_free, g, zero),
                 call("hx_leg_forward_dynamics", q, qd, tau_free, g, zero)[0])

@@ -19,7 +19,9 @@ from ..description.units import Angle
 from .c_printer import OpCount
 
 KERNEL_ORDER = ("fk", "jacobian", "jdot_qd", "mass_matrix", "kinetic_energy", "bias", "inverse_dynamics",
-                "forward_dynamics", "kinematics", "model", "ik")
+                "inverse_dynamics_free", "forward_dynamics", "kinematics", "model", "ik")
+# kinds whose kernels one public wrapper calls (its entry and exit checks must hold for all of them)
+WRAPPER_KINDS = {"inverse_dynamics": ("inverse_dynamics", "inverse_dynamics_free")}
 
 # file name -> template name; one template per output file
 OUTPUTS = {
@@ -146,7 +148,7 @@ def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: li
 def _bounded_kinds(kernels: list[KernelSpec]) -> dict[str, bool]:
     """Per leg-kernel kind: True when every model's kernel of that kind is bounded (KernelSpec.bounded),
     so that the wrapper may skip its output check."""
-    return {kind: all(k.bounded for k in kernels if k.kind == kind and k.model is not None)
+    return {kind: all(k.bounded for k in kernels if k.kind in WRAPPER_KINDS.get(kind, (kind,)) and k.model is not None)
             for kind in KERNEL_ORDER}
 
 
@@ -157,7 +159,7 @@ def _input_limits(kernels: list[KernelSpec]) -> dict[str, int | None]:
     kernel of that kind has no such bound (it is then always checked)."""
     out = {}
     for kind in [*KERNEL_ORDER, "robot_inverse_dynamics"]:
-        limits = [k.input_limit for k in kernels if k.kind == kind]
+        limits = [k.input_limit for k in kernels if k.kind in WRAPPER_KINDS.get(kind, (kind,))]
         out[kind] = min(limits) - 2 if limits and None not in limits and min(limits) >= 2 else None
     return out
 
@@ -168,7 +170,8 @@ def _sincos_spans(robot: Robot, kernels: list[KernelSpec]) -> dict[str, tuple[in
     energy do not depend on the first joint, whose axis is fixed in the mount frame)."""
     out = {}
     for kind in KERNEL_ORDER:
-        read = {j for k in kernels if k.kind == kind and k.model is not None for j in k.joints_read}
+        read = {j for k in kernels if k.kind in WRAPPER_KINDS.get(kind, (kind,)) and k.model is not None
+                for j in k.joints_read}
         out[kind] = (min(read), max(read) - min(read) + 1) if read else (0, robot.leg_dof)
     return out
 

@@ -74,6 +74,8 @@ def leg_model_functions(model: LegModel) -> list[SymbolicFunction]:
                         f_env_last=zero).tau
     inv = newton_euler(prog, model, chain, qd, qdd, base_omega=zero, base_domega=zero, base_accel=neg_g,
                        f_env_last=f_env_last).tau
+    inv_free = newton_euler(prog, model, chain, qd, qdd, base_omega=zero, base_domega=zero, base_accel=neg_g,
+                            f_env_last=zero).tau
     rhs_free = newton_euler(prog, model, chain, qd, [0] * n, base_omega=zero, base_domega=zero, base_accel=neg_g,
                             f_env_last=f_env_last).tau        # = H - J^T f
     qdd_out, pivots = ldl_solve(prog, M, sp.Matrix(tau) - rhs_free)
@@ -96,6 +98,8 @@ def leg_model_functions(model: LegModel) -> list[SymbolicFunction]:
                          (_port("h", bias, (n, 1), "N*m"),), defs, seconds),
         SymbolicFunction("inverse_dynamics", "tau = M qdd + H - J^T f by Newton-Euler",
                          (Q, QD, _port("qdd", qdd, (n, 1), "rad/s^2"), G, F), (_port("tau", inv, (n, 1), "N*m"),), defs, seconds),
+        SymbolicFunction("inverse_dynamics_free", "tau = M qdd + H by Newton-Euler for an unloaded foot (f = 0, a swing leg)",
+                         (Q, QD, _port("qdd", qdd, (n, 1), "rad/s^2"), G), (_port("tau", inv_free, (n, 1), "N*m"),), defs, seconds),
         SymbolicFunction("forward_dynamics", "qdd = M^-1 (tau + J^T f - H) by LDL^T",
                          (Q, QD, _port("tau", tau, (n, 1), "N*m"), G, F),
                          (_port("qdd", qdd_out, (n, 1), "rad/s^2"), _port("pivots", pivots, (n, 1), "LDL^T pivots of M; all > 0")), defs, seconds),
