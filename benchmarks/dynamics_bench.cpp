@@ -43,6 +43,7 @@ constexpr int kDof = HX_LEG_DOF, kLegs = HX_NUM_LEGS, kJ = HX_NUM_JOINTS;
 struct LegState {   // inputs, then the NumPy reference outputs
   double q[kDof], qd[kDof], qdd[kDof], tau[kDof];
   double p[3], J[3 * kDof], M[kDof * kDof], h[kDof], id[kDof], fd[kDof];
+  double f[3], id_loaded[kDof];   // a foot force (body frame, N) and the inverse dynamics under it
 };
 struct RobotState {
   double q[kJ], qd[kJ], qdd[kJ], omega[3], domega[3], accel[3];
@@ -150,6 +151,9 @@ int main(int argc, char **argv) {
   out.push_back(run("hexgen", "leg_inverse_dynamics", nleg,
                     [&](int i) { hx_leg_inverse_dynamics(0, legs[i].q, legs[i].qd, legs[i].qdd, g, zero3, buf); g_sink[0] += buf[0]; },
                     [&](int i) { hx_leg_inverse_dynamics(0, legs[i].q, legs[i].qd, legs[i].qdd, g, zero3, buf); return maxdiff(buf, legs[i].id, kDof); }));
+  out.push_back(run("hexgen", "leg_inverse_dynamics_loaded", nleg,
+                    [&](int i) { hx_leg_inverse_dynamics(0, legs[i].q, legs[i].qd, legs[i].qdd, g, legs[i].f, buf); g_sink[0] += buf[0]; },
+                    [&](int i) { hx_leg_inverse_dynamics(0, legs[i].q, legs[i].qd, legs[i].qdd, g, legs[i].f, buf); return maxdiff(buf, legs[i].id_loaded, kDof); }));
   out.push_back(run("hexgen", "leg_forward_dynamics", nleg,
                     [&](int i) { hx_leg_forward_dynamics(0, legs[i].q, legs[i].qd, legs[i].tau, g, zero3, buf); g_sink[0] += buf[0]; },
                     [&](int i) { hx_leg_forward_dynamics(0, legs[i].q, legs[i].qd, legs[i].tau, g, zero3, buf); return maxdiff(buf, legs[i].fd, kDof); }));
@@ -165,6 +169,18 @@ int main(int argc, char **argv) {
                     [&](int i) { hx_robot_model(robots[i].q, robots[i].qd, g, mo); g_sink[0] += mo[0].M[0]; },
                     [&](int i) { hx_robot_model(robots[i].q, robots[i].qd, g, mo);
                                  return maxdiff(reinterpret_cast<const double *>(mo), robots[i].model, (int)(sizeof mo / sizeof(double))); }));
+  // what hx_control_step uses: p, J, Jdot qd of every leg, the leading part of each leg's model record
+  static hx_leg_kinematics_t ki[kLegs];
+  auto kinematics_error = [&](int i) {
+    const int per = (int)(sizeof(hx_leg_model_t) / sizeof(double)), k = (int)(sizeof(hx_leg_kinematics_t) / sizeof(double));
+    double e = 0;
+    for (int leg = 0; leg < kLegs; ++leg)
+      e = std::max(e, maxdiff(reinterpret_cast<const double *>(&ki[leg]), robots[i].model + leg * per, k));
+    return e;
+  };
+  out.push_back(run("hexgen", "robot_kinematics_fused", nrob,
+                    [&](int i) { hx_robot_kinematics(robots[i].q, robots[i].qd, ki); g_sink[0] += ki[0].J[0]; },
+                    [&](int i) { hx_robot_kinematics(robots[i].q, robots[i].qd, ki); return kinematics_error(i); }));
 
   // ---- Pinocchio ----
   pinocchio::Model pleg, prob;
@@ -193,6 +209,19 @@ int main(int argc, char **argv) {
   out.push_back(run("pinocchio", "leg_inverse_dynamics", nleg,
                     [&](int i) { pinocchio::rnea(pleg, dleg, vec(legs[i].q, kDof), vec(legs[i].qd, kDof), vec(legs[i].qdd, kDof)); g_sink[0] += dleg.tau[0]; },
                     [&](int i) { pinocchio::rnea(pleg, dleg, vec(legs[i].q, kDof), vec(legs[i].qd, kDof), vec(legs[i].qdd, kDof)); return maxdiff(dleg.tau.data(), legs[i].id, kDof); }));
+  // the foot force as Pinocchio's external force on the last joint (its frame, about its origin), made
+  // before timing: the timed call is rnea with fext, as a user with the force already in that form
+  const auto last = pleg.frames[foot].parentJoint;
+  std::vector<pinocchio::container::aligned_vector<pinocchio::Force>> fext(nleg);
+  for (int i = 0; i < nleg; ++i) {
+    pinocchio::forwardKinematics(pleg, dleg, vec(legs[i].q, kDof));
+    const Eigen::Vector3d f = Eigen::Map<const Eigen::Vector3d>(legs[i].f), p = Eigen::Map<const Eigen::Vector3d>(legs[i].p);
+    fext[i].assign(pleg.njoints, pinocchio::Force::Zero());
+    fext[i][last] = dleg.oMi[last].actInv(pinocchio::Force(f, p.cross(f)));
+  }
+  out.push_back(run("pinocchio", "leg_inverse_dynamics_loaded", nleg,
+                    [&](int i) { pinocchio::rnea(pleg, dleg, vec(legs[i].q, kDof), vec(legs[i].qd, kDof), vec(legs[i].qdd, kDof), fext[i]); g_sink[0] += dleg.tau[0]; },
+                    [&](int i) { pinocchio::rnea(pleg, dleg, vec(legs[i].q, kDof), vec(legs[i].qd, kDof), vec(legs[i].qdd, kDof), fext[i]); return maxdiff(dleg.tau.data(), legs[i].id_loaded, kDof); }));
   out.push_back(run("pinocchio", "leg_forward_dynamics", nleg,
                     [&](int i) { pinocchio::aba(pleg, dleg, vec(legs[i].q, kDof), vec(legs[i].qd, kDof), vec(legs[i].tau, kDof)); g_sink[0] += dleg.ddq[0]; },
                     [&](int i) { pinocchio::aba(pleg, dleg, vec(legs[i].q, kDof), vec(legs[i].qd, kDof), vec(legs[i].tau, kDof)); return maxdiff(dleg.ddq.data(), legs[i].fd, kDof); }));

@@ -53,9 +53,11 @@ def states(robot, n_leg: int, n_robot: int, seed: int = 0):
     for _ in range(n_leg):
         q = rng.uniform(lo, hi)
         qd, qdd, tau = rng.normal(0, 2, q.size), rng.normal(0, 5, q.size), rng.normal(0, 1, q.size)
+        f = rng.normal(0, 20, 3)       # a supporting foot's ground reaction (body frame, N)
         legs.append(np.concatenate([q, qd, qdd, tau, ref.fk(q), ref.jacobian(q).reshape(-1), ref.mass_matrix(q).reshape(-1),
                                     ref.bias(q, qd, g), ref.inverse_dynamics(q, qd, qdd, g, np.zeros(3)),
-                                    ref.forward_dynamics(q, qd, tau, g, np.zeros(3))]))
+                                    ref.forward_dynamics(q, qd, tau, g, np.zeros(3)), f,
+                                    ref.inverse_dynamics(q, qd, qdd, g, f)]))
     rr = RobotReference(robot)
     robots = []
     L, n = robot.num_legs, robot.leg_dof

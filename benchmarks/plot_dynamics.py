@@ -16,7 +16,8 @@ import numpy as np  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 FUNCTIONS = [("leg_fk", "leg FK"), ("leg_jacobian", "leg J"), ("leg_mass_matrix", "leg M"), ("leg_bias", "leg H"),
-             ("leg_inverse_dynamics", "leg ID"), ("leg_forward_dynamics", "leg FD"),
+             ("leg_inverse_dynamics", "leg ID"), ("leg_inverse_dynamics_loaded", "leg ID, foot\nforce"),
+             ("leg_forward_dynamics", "leg FD"),
              ("robot_inverse_dynamics", "robot ID")]
 CONTENDERS = [("hexgen", "hexgen (generated C)"), ("pinocchio", "Pinocchio"), ("mujoco", "MuJoCo")]
 TARGETS = {"leg_mass_matrix": 8, "leg_inverse_dynamics": 8, "leg_forward_dynamics": 8, "robot_inverse_dynamics": 5}
