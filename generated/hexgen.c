@@ -505,6 +505,20 @@ int hx_leg_ik(int leg, const hx_real p[3], hx_real q[HX_LEG_DOF]) {
   return hx_leave(q, HX_LEG_DOF);
 }
 
+/* The results of a full-robot kernel: checked unless its inputs were below the proven limit. */
+static int hx_robot_leave(int checked, hx_real *tau, hx_real *wrench) {
+  int status;
+  if (!checked) return HX_OK;
+  if (!hx_rt_all_finite(wrench, 6)) {
+    hx_rt_zero(tau, HX_NUM_JOINTS);
+    hx_rt_zero(wrench, 6);
+    return HX_ERR_NONFINITE_OUTPUT;
+  }
+  status = hx_leave(tau, HX_NUM_JOINTS);
+  if (status != HX_OK) hx_rt_zero(wrench, 6);
+  return status;
+}
+
 int hx_robot_inverse_dynamics(const hx_real q[HX_NUM_JOINTS], const hx_real qd[HX_NUM_JOINTS],
                               const hx_real qdd[HX_NUM_JOINTS], const hx_real f[3 * HX_NUM_LEGS],
                               const hx_real g[3], const hx_real omega[3], const hx_real domega[3],
@@ -514,13 +528,6 @@ int hx_robot_inverse_dynamics(const hx_real q[HX_NUM_JOINTS], const hx_real qd[H
   hx_real *res[2];
   int status;
   int checked; /* 1 when some input is not below 2^504: the results are then checked */
-  in[1] = qd;
-  in[2] = qdd;
-  in[3] = f;
-  in[4] = g;
-  in[5] = omega;
-  in[6] = domega;
-  in[7] = accel;
   if (wrench == NULL) return HX_ERR_NULL;
   hx_rt_zero(wrench, 6);
   if (tau == NULL) return HX_ERR_NULL;
@@ -532,16 +539,55 @@ int hx_robot_inverse_dynamics(const hx_real q[HX_NUM_JOINTS], const hx_real qd[H
     return hx_fail(tau, HX_NUM_JOINTS, HX_ERR_NONFINITE_INPUT);
   hx_rt_sincos(q, HX_NUM_JOINTS, cs);
   in[0] = cs;
+  in[1] = qd;
+  in[2] = qdd;
   res[0] = tau;
   res[1] = wrench;
-  hxk_robot_inverse_dynamics(in, res);
-  if (!checked) return HX_OK;
-  if (!hx_rt_all_finite(wrench, 6)) {
-    hx_rt_zero(tau, HX_NUM_JOINTS);
-    hx_rt_zero(wrench, 6);
-    return HX_ERR_NONFINITE_OUTPUT;
+  if (hx_rt_all_zero(f, 3 * HX_NUM_LEGS)) {  /* no foot loaded: the kernel without the f terms */
+    in[3] = g;
+    in[4] = omega;
+    in[5] = domega;
+    in[6] = accel;
+    hxk_robot_inverse_dynamics_unloaded(in, res);
+  } else {
+    in[3] = f;
+    in[4] = g;
+    in[5] = omega;
+    in[6] = domega;
+    in[7] = accel;
+    hxk_robot_inverse_dynamics(in, res);
   }
-  status = hx_leave(tau, HX_NUM_JOINTS);
-  if (status != HX_OK) hx_rt_zero(wrench, 6);
-  return status;
+  return hx_robot_leave(checked, tau, wrench);
+}
+
+int hx_robot_inverse_dynamics_unloaded(const hx_real q[HX_NUM_JOINTS], const hx_real qd[HX_NUM_JOINTS],
+                                       const hx_real qdd[HX_NUM_JOINTS], const hx_real g[3], const hx_real omega[3],
+                                       const hx_real domega[3], const hx_real accel[3], hx_real tau[HX_NUM_JOINTS],
+                                       hx_real wrench[6]) {
+  const hx_real *in[7];
+  hx_real cs[2 * HX_NUM_JOINTS];
+  hx_real *res[2];
+  int status;
+  int checked; /* 1 when some input is not below 2^504: the results are then checked */
+  if (wrench == NULL) return HX_ERR_NULL;
+  hx_rt_zero(wrench, 6);
+  if (tau == NULL) return HX_ERR_NULL;
+  if ((status = hx_entry_status(0, q == NULL || qd == NULL || qdd == NULL || g == NULL || omega == NULL || domega == NULL || accel == NULL)) != HX_OK)
+    return hx_fail(tau, HX_NUM_JOINTS, status);
+  /* inputs below 2^504: the kernel provably stays finite (hexgen.emit.bounds), results unchecked */
+  checked = !(hx_rt_all_finite(q, HX_NUM_JOINTS) & hx_rt_all_below(qd, HX_NUM_JOINTS, HX_RT_POW2_BITS(504)) & hx_rt_all_below(qdd, HX_NUM_JOINTS, HX_RT_POW2_BITS(504)) & hx_rt_all_below(g, 3, HX_RT_POW2_BITS(504)) & hx_rt_all_below(omega, 3, HX_RT_POW2_BITS(504)) & hx_rt_all_below(domega, 3, HX_RT_POW2_BITS(504)) & hx_rt_all_below(accel, 3, HX_RT_POW2_BITS(504)));
+  if (checked && !(hx_rt_all_finite(q, HX_NUM_JOINTS) & hx_rt_all_finite(qd, HX_NUM_JOINTS) & hx_rt_all_finite(qdd, HX_NUM_JOINTS) & hx_rt_all_finite(g, 3) & hx_rt_all_finite(omega, 3) & hx_rt_all_finite(domega, 3) & hx_rt_all_finite(accel, 3)))
+    return hx_fail(tau, HX_NUM_JOINTS, HX_ERR_NONFINITE_INPUT);
+  hx_rt_sincos(q, HX_NUM_JOINTS, cs);
+  in[0] = cs;
+  in[1] = qd;
+  in[2] = qdd;
+  in[3] = g;
+  in[4] = omega;
+  in[5] = domega;
+  in[6] = accel;
+  res[0] = tau;
+  res[1] = wrench;
+  hxk_robot_inverse_dynamics_unloaded(in, res);
+  return hx_robot_leave(checked, tau, wrench);
 }

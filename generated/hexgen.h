@@ -203,12 +203,24 @@ int hx_leg_ik(int leg, const hx_real p[3], hx_real q[HX_LEG_DOF]);
  *                               moment about the CoG (N*m); zero when f is consistent with the motion:
  *                               wrench = [m0 (accel - g) - sum F_j ; I0 domega + omega x I0 omega - sum (C_j + P_j x F_j)]
  *                               with F_j, C_j the force and moment leg j applies to the platform at joint 1.
+ * When every f is zero (+0 or -0) the kernel without foot forces is used (fewer operations, same
+ * results); see hx_robot_inverse_dynamics_unloaded.
  * Returns HX_OK, HX_ERR_NULL, HX_ERR_NONFINITE_INPUT or HX_ERR_NONFINITE_OUTPUT.
  */
 int hx_robot_inverse_dynamics(const hx_real q[HX_NUM_JOINTS], const hx_real qd[HX_NUM_JOINTS],
                               const hx_real qdd[HX_NUM_JOINTS], const hx_real f[3 * HX_NUM_LEGS],
                               const hx_real g[3], const hx_real omega[3], const hx_real domega[3],
                               const hx_real accel[3], hx_real tau[HX_NUM_JOINTS], hx_real wrench[6]);
+
+/*
+ * hx_robot_inverse_dynamics with every foot unloaded (f = 0), without the f argument: the torques tau0
+ * and the wrench W0 the ground must supply, as hx_control_step needs them. A firmware that calls only
+ * this links only the smaller kernel. Same frames, units, signs and return codes.
+ */
+int hx_robot_inverse_dynamics_unloaded(const hx_real q[HX_NUM_JOINTS], const hx_real qd[HX_NUM_JOINTS],
+                                       const hx_real qdd[HX_NUM_JOINTS], const hx_real g[3], const hx_real omega[3],
+                                       const hx_real domega[3], const hx_real accel[3], hx_real tau[HX_NUM_JOINTS],
+                                       hx_real wrench[6]);
 
 #ifdef __cplusplus
 }

@@ -181,9 +181,8 @@ int hx_control_step(const hx_control_input *in, hx_control_output *out, hx_contr
   hx_platform_correction(in, ws, out);
 
   /* Full-robot Newton-Euler without foot forces: tau0 and the wrench W0 the ground must supply. */
-  hx_rt_zero(ws->zero_f, 3 * HX_NUM_LEGS);
-  status = hx_robot_inverse_dynamics(in->q, in->qd, out->qdd, ws->zero_f, in->gravity, in->omega, out->platform_domega,
-                                     out->platform_accel, ws->tau0, W0);
+  status = hx_robot_inverse_dynamics_unloaded(in->q, in->qd, out->qdd, in->gravity, in->omega, out->platform_domega,
+                                              out->platform_accel, ws->tau0, W0);
   if (status != HX_OK) return hx_control_fail(out, status);
   for (k = 0; k < 6; ++k) out->wrench[k] = (in->wrench_ext != NULL ? in->wrench_ext[k] : 0) - W0[k];
 

@@ -90,7 +90,6 @@ typedef struct {
   hx_real feet[3 * HX_NUM_LEGS];
   hx_real correction[3 * HX_NUM_LEGS];   /* Eq. 36 feedback terms kv (xd_d - xd) + kp (x_d - x) */
   hx_real tau0[HX_NUM_JOINTS];
-  hx_real zero_f[3 * HX_NUM_LEGS];
   hx_fdp_output fdp;
   hx_fdp_workspace fdp_work;
 } hx_control_workspace;

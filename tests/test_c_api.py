@@ -178,6 +178,32 @@ def test_inverse_dynamics_of_an_unloaded_foot(any_robot):
                 assert np.allclose(tau, want, rtol=1e-12, atol=1e-13), (j, f)
 
 
+def test_robot_inverse_dynamics_with_unloaded_feet(any_robot):
+    """All f = 0 takes the full-robot kernel without foot forces, in hx_robot_inverse_dynamics and in
+    hx_robot_inverse_dynamics_unloaded: both must give the NumPy reference's torques and wrench; one
+    subnormal force (the loaded kernel) must agree with them."""
+    from hexgen.check.reference import RobotReference
+    robot, _, lib = any_robot
+    rng = np.random.default_rng(11)
+    N, L = robot.leg_dof * robot.num_legs, robot.num_legs
+    ref = RobotReference(robot)
+    g = np.array([0.2, 0.1, -9.81])
+    for _ in range(5):
+        Q, QD, QDD = rng.uniform(-1, 1, N), rng.normal(0, 2, N), rng.normal(0, 5, N)
+        w, dw, a = rng.normal(0, 1, 3), rng.normal(0, 3, 3), rng.normal(0, 3, 3)
+        want = np.concatenate(ref.inverse_dynamics(Q, QD, QDD, np.zeros(3 * L), g, w, dw, a))
+        tiny = np.zeros(3 * L)
+        tiny[4] = 5e-324
+        for F in (np.zeros(3 * L), -np.zeros(3 * L), tiny):
+            status, outs = lib.call("hx_robot_inverse_dynamics", Q, QD, QDD, F, g, w, dw, a)
+            assert status == 0 and np.allclose(np.concatenate(outs), want, rtol=1e-12, atol=1e-12)
+        status, outs = lib.call("hx_robot_inverse_dynamics_unloaded", Q, QD, QDD, g, w, dw, a)
+        assert status == 0 and np.allclose(np.concatenate(outs), want, rtol=1e-12, atol=1e-12)
+    Q[0] = np.nan
+    status, (tau, wrench) = lib.call("hx_robot_inverse_dynamics_unloaded", Q, QD, QDD, g, w, dw, a)
+    assert status == HX_ERR_NONFINITE_INPUT and not tau.any() and not wrench.any()
+
+
 def test_shared_sincos_accuracy_over_wide_angles(paper):
     """The wrappers' own sin/cos (Cody-Waite reduction + polynomials, libm past 1e5 rad) stay at
     round-off against the NumPy reference, including far-wrapped angles and the libm fallback."""

@@ -40,7 +40,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   int which, leg, k;
   size_t count;
   if (size < 2) return 0;
-  which = data[0] % 16;
+  which = data[0] % 17;
   leg = (int)(int8_t)data[1];
   memset(x, 0, sizeof x);
   count = (size - 2) / sizeof(double);
@@ -69,6 +69,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
                    (int)(sizeof(hx_leg_kinematics_t) / sizeof(hx_real))); break;
     case 15: check(hx_robot_kinematics(x, x + N, (hx_leg_kinematics_t *)(void *)out), out,
                    HX_NUM_LEGS * (int)(sizeof(hx_leg_kinematics_t) / sizeof(hx_real))); break;
+    case 16:
+      check(hx_robot_inverse_dynamics_unloaded(x, x + N, x + 2 * N, x + 3 * N, x + 3 * N + 3, x + 3 * N + 6,
+                                               x + 3 * N + 9, out, out + N), out, N + 6);
+      break;
     case 11:
       check(hx_robot_inverse_dynamics(x, x + N, x + 2 * N, x + 3 * N, x + 3 * N + L, x + 3 * N + L + 3,
                                       x + 3 * N + L + 6, x + 3 * N + L + 9, out, out + N), out, N + 6);

@@ -119,6 +119,7 @@ class HexgenLibrary:
             "hx_leg_forward_dynamics": (True, (n, n, n, 3, 3), (n,)),
             "hx_leg_ik": (True, (3,), (n,)),
             "hx_robot_inverse_dynamics": (False, (n * L, n * L, n * L, 3 * L, 3, 3, 3, 3), (n * L, 6)),
+            "hx_robot_inverse_dynamics_unloaded": (False, (n * L, n * L, n * L, 3, 3, 3, 3), (n * L, 6)),
             "hx_leg_kinematics": (True, (n, n), (self._kinematics_size,)),
             "hx_robot_kinematics": (False, (n * L, n * L), (self._kinematics_size * L,)),
             "hx_leg_model": (True, (n, n, 3), (self._model_size,)),

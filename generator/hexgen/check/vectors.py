@@ -105,10 +105,10 @@ def build_vectors(robot: Robot, host_lib, per_leg: int = 2, robot_cases: int = 6
             add("leg_model", j, np.r_[q, qd, g], model, call("hx_leg_model", q, qd, g)[0])
             add("leg_kinematics", j, np.r_[q, qd], model[:3 + 3 * n + 3], call("hx_leg_kinematics", q, qd)[0])
     rref = RobotReference(robot)
-    for _ in range(robot_cases):
+    for case in range(robot_cases):
         Q = r32((stand + rng.uniform(-0.3, 0.3, stand.shape)).reshape(-1))
         QD, QDD = r32(rng.normal(0, 1.0, n * L)), r32(rng.normal(0, 3.0, n * L))
-        F = r32(rng.normal(0, 8.0, 3 * L))
+        F = r32(rng.normal(0, 8.0, 3 * L)) if case % 3 else np.zeros(3 * L)   # every third: no foot loaded
         w, dw, a = r32(rng.normal(0, 0.5, 3)), r32(rng.normal(0, 1.0, 3)), r32(rng.normal(0, 1.0, 3))
         want = np.concatenate(rref.inverse_dynamics(Q, QD, QDD, F, g, w, dw, a))
         got = np.concatenate(host_lib.call("hx_robot_inverse_dynamics", Q, QD, QDD, F, g, w, dw, a)[1])

@@ -84,14 +84,16 @@ def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, p
         why = supports_analytic_ik(model)
         if why:
             unsupported.append((model.name, why))
-    t0 = time.perf_counter()
-    progress(f"deriving full-robot inverse dynamics ({robot.num_legs} legs)")
-    rfn = robot_function(robot)
-    t1 = time.perf_counter()
-    progress("emitting full-robot inverse dynamics")
-    kernels.append(_spec(rfn, "hxk_robot_inverse_dynamics", None, precision))
-    t2 = time.perf_counter()
-    t_sym, t_emit = t_sym + t1 - t0, t_emit + t2 - t1
+    for loaded in (True, False):
+        what = "full-robot inverse dynamics" + ("" if loaded else ", unloaded feet")
+        t0 = time.perf_counter()
+        progress(f"deriving {what} ({robot.num_legs} legs)")
+        rfn = robot_function(robot, loaded)
+        t1 = time.perf_counter()
+        progress(f"emitting {what}")
+        kernels.append(_spec(rfn, f"hxk_{rfn.name}", None, precision))
+        t2 = time.perf_counter()
+        t_sym, t_emit = t_sym + t1 - t0, t_emit + t2 - t1
     progress("rendering templates")
     files = render_files(template_context(robot, kernels, unsupported, real=precision))
     return GenerationResult(files, kernels, t_sym, t_emit)

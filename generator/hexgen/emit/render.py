@@ -21,7 +21,8 @@ from .c_printer import OpCount
 KERNEL_ORDER = ("fk", "jacobian", "jdot_qd", "mass_matrix", "kinetic_energy", "bias", "inverse_dynamics",
                 "inverse_dynamics_free", "forward_dynamics", "kinematics", "model", "ik")
 # kinds whose kernels one public wrapper calls (its entry and exit checks must hold for all of them)
-WRAPPER_KINDS = {"inverse_dynamics": ("inverse_dynamics", "inverse_dynamics_free")}
+WRAPPER_KINDS = {"inverse_dynamics": ("inverse_dynamics", "inverse_dynamics_free"),
+                 "robot_inverse_dynamics": ("robot_inverse_dynamics", "robot_inverse_dynamics_unloaded")}
 
 # file name -> template name; one template per output file
 OUTPUTS = {
@@ -139,6 +140,7 @@ def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: li
         "facets": facets,
         "kernels": kernels,
         "robot_kernel": next(k for k in kernels if k.kind == "robot_inverse_dynamics"),
+        "robot_kernel_unloaded": next(k for k in kernels if k.kind == "robot_inverse_dynamics_unloaded"),
         "unsupported_ik": unsupported_ik,
         "real": real,
         "real_epsilon": {"double": "2.220446049250313e-16", "float": "1.1920929e-07f"}[real],
@@ -158,7 +160,7 @@ def _input_limits(kernels: list[KernelSpec]) -> dict[str, int | None]:
     for the wrapper's own frame rotation of its inputs (|R v|_i <= 3 max|v|); None when some model's
     kernel of that kind has no such bound (it is then always checked)."""
     out = {}
-    for kind in [*KERNEL_ORDER, "robot_inverse_dynamics"]:
+    for kind in [*KERNEL_ORDER, "robot_inverse_dynamics", "robot_inverse_dynamics_unloaded"]:
         limits = [k.input_limit for k in kernels if k.kind in WRAPPER_KINDS.get(kind, (kind,))]
         out[kind] = min(limits) - 2 if limits and None not in limits and min(limits) >= 2 else None
     return out

@@ -120,15 +120,16 @@ def leg_model_functions(model: LegModel) -> list[SymbolicFunction]:
     return out
 
 
-def robot_function(robot: Robot) -> SymbolicFunction:
-    """Full-robot inverse dynamics (paper Eq. 27-28), body frame."""
+def robot_function(robot: Robot, loaded: bool = True) -> SymbolicFunction:
+    """Full-robot inverse dynamics (paper Eq. 27-28), body frame. loaded=False: every foot unloaded
+    (f = 0, no f input), the form the control step needs for its tau0 and W0."""
     t0 = time.perf_counter()
     L, n = robot.num_legs, robot.leg_dof
     cq = [_vec(f"cq{j}_", n) for j in range(L)]
     sq = [_vec(f"sq{j}_", n) for j in range(L)]
     qd = [_vec(f"qd{j}_", n) for j in range(L)]
     qdd = [_vec(f"qdd{j}_", n) for j in range(L)]
-    f = [sp.Matrix(_vec(f"f{j}_", 3)) for j in range(L)]
+    f = [sp.Matrix(_vec(f"f{j}_", 3)) if loaded else sp.zeros(3, 1) for j in range(L)]
     g, w, dw, acc = (sp.Matrix(_vec(s, 3)) for s in ("g", "w", "dw", "acc"))
     prog = Program("y")
     taus, wrench = robot_inverse_dynamics(prog, robot, cq, sq, qd, qdd, f, g, w, dw, acc)
@@ -137,7 +138,7 @@ def robot_function(robot: Robot) -> SymbolicFunction:
         _port("cs", flat(cq) + flat(sq), (2 * L * n, 1), "cos(q) of all joints, leg-major, then sin(q)"),
         _port("qd", flat(qd), (L * n, 1), "joint rates (rad/s)"),
         _port("qdd", flat(qdd), (L * n, 1), "joint accelerations (rad/s^2)"),
-        _port("f", flat(f), (3 * L, 1), "ground reaction ON each foot, body frame (N)"),
+        *((_port("f", flat(f), (3 * L, 1), "ground reaction ON each foot, body frame (N)"),) if loaded else ()),
         _port("g", g, (3, 1), "gravity, body frame (m/s^2)"),
         _port("omega", w, (3, 1), "platform angular velocity, body frame (rad/s)"),
         _port("domega", dw, (3, 1), "platform angular acceleration, body frame (rad/s^2)"),
@@ -147,6 +148,10 @@ def robot_function(robot: Robot) -> SymbolicFunction:
         _port("tau", flat(taus), (L * n, 1), "joint torques of all legs (N*m)"),
         _port("wrench", wrench, (6, 1), "residual external wrench on the platform: force (N), moment about CoG (N*m)"),
     )
+    if not loaded:
+        return SymbolicFunction("robot_inverse_dynamics_unloaded",
+                                "full-robot inverse dynamics with the platform equation (Eq. 27-28), every foot unloaded",
+                                ins, outs, prog.definitions, time.perf_counter() - t0)
     return SymbolicFunction("robot_inverse_dynamics", "full-robot inverse dynamics with the platform equation (Eq. 27-28)",
                             ins, outs, prog.definitions, time.perf_counter() - t0)
 
