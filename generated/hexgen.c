@@ -505,6 +505,34 @@ int hx_leg_ik(int leg, const hx_real p[3], hx_real q[HX_LEG_DOF]) {
   return hx_leave(q, HX_LEG_DOF);
 }
 
+/* The full-robot kernel for cos/sin cs and the other inputs, already checked: without the foot-force
+ * terms when f is NULL or all zero. */
+static void hx_robot_kernel(const hx_real *cs, const hx_real *qd, const hx_real *qdd, const hx_real *f,
+                            const hx_real *g, const hx_real *omega, const hx_real *domega, const hx_real *accel,
+                            hx_real *tau, hx_real *wrench) {
+  const hx_real *in[8];
+  hx_real *res[2];
+  in[0] = cs;
+  in[1] = qd;
+  in[2] = qdd;
+  res[0] = tau;
+  res[1] = wrench;
+  if (f == NULL || hx_rt_all_zero(f, 3 * HX_NUM_LEGS)) {  /* no foot loaded: the kernel without the f terms */
+    in[3] = g;
+    in[4] = omega;
+    in[5] = domega;
+    in[6] = accel;
+    hxk_robot_inverse_dynamics_unloaded(in, res);
+  } else {
+    in[3] = f;
+    in[4] = g;
+    in[5] = omega;
+    in[6] = domega;
+    in[7] = accel;
+    hxk_robot_inverse_dynamics(in, res);
+  }
+}
+
 /* The results of a full-robot kernel: checked unless its inputs were below the proven limit. */
 static int hx_robot_leave(int checked, hx_real *tau, hx_real *wrench) {
   int status;
@@ -523,9 +551,7 @@ int hx_robot_inverse_dynamics(const hx_real q[HX_NUM_JOINTS], const hx_real qd[H
                               const hx_real qdd[HX_NUM_JOINTS], const hx_real f[3 * HX_NUM_LEGS],
                               const hx_real g[3], const hx_real omega[3], const hx_real domega[3],
                               const hx_real accel[3], hx_real tau[HX_NUM_JOINTS], hx_real wrench[6]) {
-  const hx_real *in[8];
   hx_real cs[2 * HX_NUM_JOINTS];
-  hx_real *res[2];
   int status;
   int checked; /* 1 when some input is not below 2^504: the results are then checked */
   if (wrench == NULL) return HX_ERR_NULL;
@@ -538,25 +564,7 @@ int hx_robot_inverse_dynamics(const hx_real q[HX_NUM_JOINTS], const hx_real qd[H
   if (checked && !(hx_rt_all_finite(q, HX_NUM_JOINTS) & hx_rt_all_finite(qd, HX_NUM_JOINTS) & hx_rt_all_finite(qdd, HX_NUM_JOINTS) & hx_rt_all_finite(f, 3 * HX_NUM_LEGS) & hx_rt_all_finite(g, 3) & hx_rt_all_finite(omega, 3) & hx_rt_all_finite(domega, 3) & hx_rt_all_finite(accel, 3)))
     return hx_fail(tau, HX_NUM_JOINTS, HX_ERR_NONFINITE_INPUT);
   hx_rt_sincos(q, HX_NUM_JOINTS, cs);
-  in[0] = cs;
-  in[1] = qd;
-  in[2] = qdd;
-  res[0] = tau;
-  res[1] = wrench;
-  if (hx_rt_all_zero(f, 3 * HX_NUM_LEGS)) {  /* no foot loaded: the kernel without the f terms */
-    in[3] = g;
-    in[4] = omega;
-    in[5] = domega;
-    in[6] = accel;
-    hxk_robot_inverse_dynamics_unloaded(in, res);
-  } else {
-    in[3] = f;
-    in[4] = g;
-    in[5] = omega;
-    in[6] = domega;
-    in[7] = accel;
-    hxk_robot_inverse_dynamics(in, res);
-  }
+  hx_robot_kernel(cs, qd, qdd, f, g, omega, domega, accel, tau, wrench);
   return hx_robot_leave(checked, tau, wrench);
 }
 
@@ -564,9 +572,7 @@ int hx_robot_inverse_dynamics_unloaded(const hx_real q[HX_NUM_JOINTS], const hx_
                                        const hx_real qdd[HX_NUM_JOINTS], const hx_real g[3], const hx_real omega[3],
                                        const hx_real domega[3], const hx_real accel[3], hx_real tau[HX_NUM_JOINTS],
                                        hx_real wrench[6]) {
-  const hx_real *in[7];
   hx_real cs[2 * HX_NUM_JOINTS];
-  hx_real *res[2];
   int status;
   int checked; /* 1 when some input is not below 2^504: the results are then checked */
   if (wrench == NULL) return HX_ERR_NULL;
@@ -579,15 +585,6 @@ int hx_robot_inverse_dynamics_unloaded(const hx_real q[HX_NUM_JOINTS], const hx_
   if (checked && !(hx_rt_all_finite(q, HX_NUM_JOINTS) & hx_rt_all_finite(qd, HX_NUM_JOINTS) & hx_rt_all_finite(qdd, HX_NUM_JOINTS) & hx_rt_all_finite(g, 3) & hx_rt_all_finite(omega, 3) & hx_rt_all_finite(domega, 3) & hx_rt_all_finite(accel, 3)))
     return hx_fail(tau, HX_NUM_JOINTS, HX_ERR_NONFINITE_INPUT);
   hx_rt_sincos(q, HX_NUM_JOINTS, cs);
-  in[0] = cs;
-  in[1] = qd;
-  in[2] = qdd;
-  in[3] = g;
-  in[4] = omega;
-  in[5] = domega;
-  in[6] = accel;
-  res[0] = tau;
-  res[1] = wrench;
-  hxk_robot_inverse_dynamics_unloaded(in, res);
+  hx_robot_kernel(cs, qd, qdd, NULL, g, omega, domega, accel, tau, wrench);
   return hx_robot_leave(checked, tau, wrench);
 }

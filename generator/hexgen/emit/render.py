@@ -147,11 +147,17 @@ def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: li
     }
 
 
+def _wrapper_kernels(kernels: list[KernelSpec], kind: str, legs_only: bool = False) -> list[KernelSpec]:
+    """The kernels the public wrapper of ``kind`` may call (WRAPPER_KINDS), of every model;
+    legs_only: leaving out the full-robot kernels."""
+    kinds = WRAPPER_KINDS.get(kind, (kind,))
+    return [k for k in kernels if k.kind in kinds and not (legs_only and k.model is None)]
+
+
 def _bounded_kinds(kernels: list[KernelSpec]) -> dict[str, bool]:
     """Per leg-kernel kind: True when every model's kernel of that kind is bounded (KernelSpec.bounded),
     so that the wrapper may skip its output check."""
-    return {kind: all(k.bounded for k in kernels if k.kind in WRAPPER_KINDS.get(kind, (kind,)) and k.model is not None)
-            for kind in KERNEL_ORDER}
+    return {kind: all(k.bounded for k in _wrapper_kernels(kernels, kind, legs_only=True)) for kind in KERNEL_ORDER}
 
 
 def _input_limits(kernels: list[KernelSpec]) -> dict[str, int | None]:
@@ -161,7 +167,7 @@ def _input_limits(kernels: list[KernelSpec]) -> dict[str, int | None]:
     kernel of that kind has no such bound (it is then always checked)."""
     out = {}
     for kind in [*KERNEL_ORDER, "robot_inverse_dynamics", "robot_inverse_dynamics_unloaded"]:
-        limits = [k.input_limit for k in kernels if k.kind in WRAPPER_KINDS.get(kind, (kind,))]
+        limits = [k.input_limit for k in _wrapper_kernels(kernels, kind)]
         out[kind] = min(limits) - 2 if limits and None not in limits and min(limits) >= 2 else None
     return out
 
@@ -172,8 +178,7 @@ def _sincos_spans(robot: Robot, kernels: list[KernelSpec]) -> dict[str, tuple[in
     energy do not depend on the first joint, whose axis is fixed in the mount frame)."""
     out = {}
     for kind in KERNEL_ORDER:
-        read = {j for k in kernels if k.kind in WRAPPER_KINDS.get(kind, (kind,)) and k.model is not None
-                for j in k.joints_read}
+        read = {j for k in _wrapper_kernels(kernels, kind, legs_only=True) for j in k.joints_read}
         out[kind] = (min(read), max(read) - min(read) + 1) if read else (0, robot.leg_dof)
     return out
 
