@@ -6,9 +6,15 @@ PY := $(VENV)/bin/python
 CONFIG ?= configs/hexapod_paper.toml
 DEMO_DIR := build/demo
 
-.PHONY: demo test venv regenerate verify simulate bench firmware-test firmware-report fuzz clean
+.PHONY: demo test venv deps-demo deps-test deps-firmware regenerate verify simulate bench firmware-test \
+        firmware-report fuzz clean test-steps demo-steps
+
+# System packages: tools/system_deps.py is the one list (installs the missing ones with apt-get on Debian).
+deps-%:
+	@$(PYTHON) tools/system_deps.py $*
 
 $(PY): pyproject.toml constraints.txt
+	@echo "hexgen set-up: virtual env $(VENV) with hexgen[test] (pip; once, ~1 min)"
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip setuptools wheel
 	$(PY) -m pip install --quiet -c constraints.txt -e '.[test]'
@@ -20,7 +26,11 @@ SCENARIO ?= configs/crawl_paper.toml
 
 # The main job on the default robot: generate, build, verify (table), then the paper's 15 s crawl in
 # MuJoCo driven by the generated controller, with its summary and plots in build/demo/sim.
-demo: $(PY)
+demo:
+	@start=$$(date +%s); $(MAKE) --no-print-directory demo-steps; rc=$$?; \
+	  echo "make demo: $$(( $$(date +%s) - start )) s in all"; exit $$rc
+
+demo-steps: deps-demo $(PY)
 	rm -rf $(DEMO_DIR)
 	$(VENV)/bin/hexgen generate $(CONFIG) -o $(DEMO_DIR)/generated
 	$(VENV)/bin/hexgen build $(DEMO_DIR)/generated -o $(DEMO_DIR)/lib
@@ -29,12 +39,17 @@ demo: $(PY)
 	@echo "plots and summary.json of the walk: $(DEMO_DIR)/sim"
 
 # The same walk on both plants, written to build/sim/{mujoco,model} (MuJoCo also renders walk.gif).
-simulate: $(PY)
+simulate: deps-simulate $(PY)
 	$(VENV)/bin/hexgen simulate $(CONFIG) --scenario $(SCENARIO) --plant mujoco --animate --fps 4 -o build/sim/mujoco
 	$(VENV)/bin/hexgen simulate $(CONFIG) --scenario $(SCENARIO) --plant model -o build/sim/model
 
-test: $(PY)
-	$(PY) -m pytest -q
+# The full suite, firmware tests included; -rs lists the reason of any skip in the summary.
+test:
+	@start=$$(date +%s); $(MAKE) --no-print-directory test-steps; rc=$$?; \
+	  echo "make test: $$(( $$(date +%s) - start )) s in all (set-up included)"; exit $$rc
+
+test-steps: deps-test $(PY)
+	$(PY) -m pytest -q -rs
 
 # Refresh the checked-in generated/ after changing the default description or the generator.
 regenerate: $(PY)
@@ -43,7 +58,7 @@ regenerate: $(PY)
 verify: $(PY)
 	$(VENV)/bin/hexgen verify $(CONFIG)
 
-bench: $(PY)
+bench: deps-bench $(PY)
 	$(PY) -m pip install --quiet -c constraints.txt -e '.[bench]'
 	$(PY) benchmarks/generation.py
 	$(PY) benchmarks/plot_generation.py
@@ -55,16 +70,16 @@ bench: $(PY)
 	$(PY) benchmarks/control_bench.py
 
 # Cross builds for Cortex-M4F (float), Cortex-M7 (double) and aarch64, run in QEMU, plus ASan/UBSan.
-# Needs gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm qemu-user gcc-aarch64-linux-gnu (.ci/run).
-firmware-test: $(PY)
+# Their toolchains (gcc-arm-none-eabi, QEMU, ...) are installed by deps-firmware (tools/system_deps.py).
+firmware-test: deps-firmware $(PY)
 	$(VENV)/bin/hexgen firmware test $(CONFIG)
 
 # firmware-test + flash/RAM/stack/heap/soft-float/instruction figures -> docs/firmware.md, build/firmware/report.json
-firmware-report: $(PY)
+firmware-report: deps-firmware $(PY)
 	$(VENV)/bin/hexgen firmware report $(CONFIG)
 
 FUZZ_SECONDS ?= 300
-fuzz: $(PY)
+fuzz: deps-firmware $(PY)
 	$(VENV)/bin/hexgen firmware fuzz $(CONFIG) --seconds $(FUZZ_SECONDS)
 
 clean:

@@ -155,7 +155,7 @@ def main() -> int:
     pin_defs = ["-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30", "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
                 "-DBOOST_FUSION_INVOKE_MAX_ARITY=12"]
     subprocess.run(["g++", "-std=c++17", "-O3", "-march=native", "-ffp-contract=fast", "-DNDEBUG", "-w", *pin_defs, f"-I{gen}", f"-I{cmeel / 'include'}",
-                    "-I/usr/include/eigen3", f"-I{mj / 'include'}", str(ROOT / "benchmarks" / "dynamics_bench.cpp"),
+                    f"-I{cmeel / 'include' / 'eigen3'}", f"-I{mj / 'include'}", str(ROOT / "benchmarks" / "dynamics_bench.cpp"),
                     str(BUILD / "lib" / "libhexgen.a"), f"-L{cmeel / 'lib'}", "-lpinocchio_default", "-lboost_serialization",
                     str(mjlib), f"-Wl,-rpath,{cmeel / 'lib'}", f"-Wl,-rpath,{mj}", "-lm", "-o", str(exe)], check=True)
     print("timing ...", file=sys.stderr)

@@ -1,12 +1,11 @@
 """Firmware targets: the generated code cross-built for Cortex-M4F (float), Cortex-M7 (double) and
 aarch64, run in QEMU on vectors from the independent references; ASan/UBSan and libFuzzer runs; the
-flash, RAM, stack, heap and soft-float figures. The toolchains come from Debian's packages (.ci/run);
-a missing one is a failure, not a skip.
+flash, RAM, stack, heap and soft-float figures. The toolchains come from Debian's packages, which
+`make test` installs (tools/system_deps.py): missing on Debian they fail the tests, elsewhere they skip.
 """
 
 from __future__ import annotations
 
-import shutil
 
 import pytest
 
@@ -15,15 +14,16 @@ from hexgen.build.firmware import FLASH_LIMIT, STACK_LIMIT, prepare, report
 from hexgen.build.firmware_markdown import markdown
 from hexgen.description import load_robot
 
-from conftest import PAPER
+from conftest import PAPER, require_system
+
+# every firmware target's toolchain, clang for the fuzzer, valgrind for the host counts
+FIRMWARE_PACKAGES = ("gcc-arm-none-eabi", "libnewlib-arm-none-eabi", "qemu-system-arm", "qemu-user",
+                     "gcc-aarch64-linux-gnu", "libc6-dev-arm64-cross", "clang", "valgrind")
 
 
 @pytest.fixture(scope="module")
 def fw(tmp_path_factory):
-    missing = sorted({t for target in TARGETS.values() for t in target.tools if shutil.which(t) is None}
-                     | ({"clang"} if shutil.which("clang") is None else set()))
-    if missing:
-        pytest.fail(f"firmware toolchains missing: {', '.join(missing)} (.ci/run installs them)")
+    require_system(*FIRMWARE_PACKAGES)
     robot = load_robot(PAPER)
     folder = tmp_path_factory.mktemp("firmware")
     return robot, folder, report(robot, folder, lambda m: None, fuzz_seconds=8)

@@ -13,7 +13,7 @@ from hexgen.build import runtime_dir
 from hexgen.description import load_robot
 from hexgen.emit.generate import generate
 
-from conftest import PAPER, QUADRUPED, ROOT, hexgen_cli_env
+from conftest import PAPER, QUADRUPED, ROOT, eigen_include, hexgen_cli_env, require_system
 
 STRICT = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wshadow", "-Wstrict-prototypes"]
 
@@ -58,9 +58,8 @@ def test_no_heap_and_no_mutable_globals(any_robot, tmp_path):
 
 def test_cpp_eigen_header_compiles_and_runs(paper, tmp_path):
     robot, gen, lib = paper
-    eigen = Path("/usr/include/eigen3")
-    if not (eigen / "Eigen" / "Core").exists():
-        pytest.fail("Eigen headers missing: apt-get install libeigen3-dev (.ci/run installs them)")
+    require_system("g++")
+    eigen = eigen_include()
     main = tmp_path / "main.cpp"
     main.write_text("""
 #include <cstdio>

@@ -9,9 +9,10 @@ The reference is glibc's double sin/cos of the same (float or double) angle.
 
 from __future__ import annotations
 
-import shutil
 import subprocess
 from pathlib import Path
+
+from conftest import require_system
 
 import pytest
 
@@ -84,8 +85,7 @@ def headers(tmp_path_factory):
 @pytest.mark.parametrize("flags", sorted(FLAGS))
 @pytest.mark.parametrize("precision", ["double", "float"])
 def test_sincos_against_libm(headers, tmp_path, precision, flags):
-    if shutil.which("gcc") is None:
-        pytest.fail("gcc is required (installed by .ci/run)")
+    require_system("gcc")
     src = tmp_path / "trig.c"
     src.write_text(PROGRAM)
     exe = tmp_path / "trig"

@@ -24,7 +24,7 @@ from hexgen.simulate.output import write_run
 from hexgen.simulate.setup import PlanError, check_reachable, make_plan
 from hexgen.simulate.terrain import Terrain
 
-from conftest import CONFIGS, ROOT, hexgen_cli_env
+from conftest import CONFIGS, ROOT, hexgen_cli_env, require_system
 
 SCENARIO = CONFIGS / "crawl_paper.toml"
 
@@ -238,6 +238,7 @@ def test_a_robot_too_weak_to_stand_stops_cleanly_and_keeps_the_log(paper, scenar
 
 
 def test_cli_simulate_animates_off_screen(tmp_path):
+    require_system("libosmesa6")
     short_scenario = tmp_path / "short.toml"
     short_scenario.write_text(SCENARIO.read_text().replace('duration = "15 s"', 'duration = "2 s"')
                               .replace("cycles = 2", "cycles = 1").replace("xy = [0.1, 0.3]", "xy = [0.01, 0.03]"))
