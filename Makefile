@@ -6,12 +6,14 @@ PY := $(VENV)/bin/python
 CONFIG ?= configs/hexapod_paper.toml
 DEMO_DIR := build/demo
 
-.PHONY: demo test venv deps-demo deps-test deps-firmware regenerate verify simulate bench firmware-test \
+.PHONY: demo test venv deps-demo deps-test deps-firmware deps-simulate deps-bench regenerate verify simulate bench firmware-test \
         firmware-report fuzz clean test-steps demo-steps
 
 # System packages: tools/system_deps.py is the one list (installs the missing ones with apt-get on Debian).
-deps-%:
-	@$(PYTHON) tools/system_deps.py $*
+# (explicit rules: make skips pattern rules for .PHONY targets)
+DEPS_GROUPS := demo test firmware simulate bench
+$(addprefix deps-,$(DEPS_GROUPS)):
+	@$(PYTHON) tools/system_deps.py $(@:deps-%=%)
 
 $(PY): pyproject.toml constraints.txt
 	@echo "hexgen set-up: virtual env $(VENV) with hexgen[test] (pip; once, ~1 min)"

@@ -95,3 +95,19 @@ def test_after_set_up_nothing_the_suite_needs_is_missing(deps):
     """On Debian the set-up step of `make test` has run: every system package of the suite is there, so no
     test of this run skipped or failed for a missing tool."""
     assert [n.package for n in deps.missing(["test"])] == []
+
+
+@pytest.mark.parametrize("target, group", [("test-steps", "test"), ("demo-steps", "demo"),
+                                           ("firmware-test", "firmware")])
+def test_the_readme_commands_run_the_set_up_step_first(target, group):
+    plan = subprocess.run(["make", "-n", "-C", str(ROOT), target], capture_output=True, text=True, check=True).stdout
+    lines = plan.splitlines()
+    first = next(i for i, line in enumerate(lines) if f"tools/system_deps.py {group}" in line)
+    assert all("hexgen" not in line and "pytest" not in line for line in lines[:first]), lines[:first + 1]
+
+
+def test_ci_installs_nothing_of_its_own():
+    ci = (ROOT / ".ci" / "run").read_text()
+    commands = [line for line in ci.splitlines() if line.strip() and not line.lstrip().startswith("#")]
+    assert not any(word in line for line in commands for word in ("apt", "pip", "install", "sudo"))
+    assert "make test" in commands and "make firmware-test" in commands
