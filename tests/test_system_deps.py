@@ -4,6 +4,7 @@ empty PATH and an empty root), the commands it runs to install, and its stop whe
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 
@@ -56,7 +57,9 @@ def _run_on_fake_system(tmp_path, extra_python=""):
     apt = bin_dir / "apt-get"
     apt.write_text(f"#!/bin/sh\necho \"$DEBIAN_FRONTEND $*\" >> {log}\n")
     apt.chmod(0o755)
-    code = (f"import sys; sys.argv = ['system_deps', 'test']; {extra_python}"
+    empty_root = tmp_path / "root"
+    empty_root.mkdir()
+    code = (f"import sys; sys.argv = ['system_deps', 'test', '--root', {str(empty_root)!r}]; {extra_python}"
             f"import runpy; runpy.run_path({str(SCRIPT)!r}, run_name='__main__')")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           env={"PATH": str(bin_dir), "HOME": str(tmp_path)}, timeout=60)
@@ -84,7 +87,7 @@ def test_without_root_or_sudo_it_stops_with_the_command_to_run(tmp_path):
 def test_without_apt_it_names_what_is_missing_and_lets_the_tests_skip(tmp_path):
     empty = tmp_path / "bin"
     empty.mkdir()
-    proc = subprocess.run([sys.executable, str(SCRIPT), "test"], capture_output=True, text=True,
+    proc = subprocess.run([sys.executable, str(SCRIPT), "test", "--root", str(empty)], capture_output=True, text=True,
                           env={"PATH": str(empty)}, timeout=60)
     assert proc.returncode == 0
     assert "not a Debian/Ubuntu system" in proc.stdout and "libosmesa6" in proc.stdout
@@ -109,5 +112,6 @@ def test_the_readme_commands_run_the_set_up_step_first(target, group):
 def test_ci_installs_nothing_of_its_own():
     ci = (ROOT / ".ci" / "run").read_text()
     commands = [line for line in ci.splitlines() if line.strip() and not line.lstrip().startswith("#")]
-    assert not any(word in line for line in commands for word in ("apt", "pip", "install", "sudo"))
+    words = {w for line in commands for w in re.findall(r"[\w-]+", line)}
+    assert not words & {"apt-get", "apt", "pip", "pip3", "install", "sudo", "dpkg"}, words
     assert "make test" in commands and "make firmware-test" in commands

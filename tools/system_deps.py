@@ -3,6 +3,7 @@
 
     python3 tools/system_deps.py GROUP...            # install what GROUP needs and is missing (Debian/Ubuntu)
     python3 tools/system_deps.py --check GROUP...    # only report; exit 1 if anything is missing
+    (--root DIR looks for files under DIR instead of /: the tests' bare machine)
 
 Groups: `demo` (generate, build, verify, walk), `simulate` (+ the rendered walk), `bench` (+ C++), `test` (the whole suite, firmware tests included),
 `firmware` (make firmware-test/report/fuzz). `make demo`, `make test` and `make firmware-*` call this
@@ -143,9 +144,12 @@ def _install(todo: list[Need], say) -> int:
 
 def main(argv: list[str]) -> int:
     check_only = "--check" in argv
+    # --root DIR: look for files under DIR instead of / (how the tests simulate a bare machine)
+    root = argv[argv.index("--root") + 1] if "--root" in argv else "/"
+    argv = [a for i, a in enumerate(argv) if a != "--root" and (i == 0 or argv[i - 1] != "--root")]
     groups = [a for a in argv if not a.startswith("-")] or ["test"]
     say = lambda text: print(text, flush=True)   # noqa: E731
-    todo = missing(groups)
+    todo = missing(groups, root)
     if check_only:
         for n in todo:
             say(f"missing: {n.what} (Debian package {n.package})")
@@ -157,10 +161,10 @@ def main(argv: list[str]) -> int:
     if status:
         return status
     # clang's fuzzer runtime is versioned after clang, so it can only be named once clang is installed
-    later = missing(groups)
+    later = missing(groups, root)
     if later and shutil.which("apt-get") is not None:
         status = _install(later, say)
-        still = missing(groups)
+        still = missing(groups, root)
         if status == 0 and still:
             say("hexgen set-up: still missing after installing: " + ", ".join(n.package for n in still))
             return 1
