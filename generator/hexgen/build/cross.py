@@ -35,7 +35,7 @@ class Target:
     run: tuple[str, ...]          # command prefix; the image path is appended (with -kernel for QEMU system)
     bare_metal: bool
     link: str = ""
-    tools: tuple[str, ...] = field(default=())   # what must be installed (Debian package names in .ci/run)
+    tools: tuple[str, ...] = field(default=())   # what must be on PATH (tools/system_deps.py installs it)
 
     @property
     def prefix(self) -> str:

@@ -61,8 +61,8 @@ def run_targets(robot: Robot, folder: Path, targets, say) -> tuple[dict, dict]:
         target = TARGETS[name]
         missing = missing_tools(target)
         if missing:
-            raise BuildError(f"{name}: missing {', '.join(missing)} (.ci/run installs them on Debian: "
-                             "gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm qemu-user gcc-aarch64-linux-gnu)")
+            raise BuildError(f"{name}: missing {', '.join(missing)}; install the firmware toolchains with "
+                             "`make firmware-test` or `python3 tools/system_deps.py firmware` (Debian)")
         p = prepared[target.precision]
         say(f"{name}: cross-building and running {p['count']} vectors")
         image = build_image(target, p["generated"], p["vectors"], folder / name)
