@@ -175,8 +175,9 @@ def _identities(robot, lib, samples, seed):
         "power": _Accumulator("bias", "qd^T (Mdot - 2C) qd = 0 (FD)", FINITE_DIFF, floor=1.0),
     }
     zero3 = np.zeros(3)
-    has_ik = lib.call("hx_leg_ik", 0, lib.leg_fk(0, np.zeros(n)))[0] != 7
     for j, leg in enumerate(robot.legs):
+        # per leg: legs of different models may differ in whether their structure has the analytic IK
+        has_ik = lib.call("hx_leg_ik", j, lib.leg_fk(j, np.zeros(n)))[0] != 7
         for _ in range(samples):
             q, qd, qdd, g, f = st.leg(leg)
             M = lib.leg_mass_matrix(j, q)

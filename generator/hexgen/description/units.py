@@ -62,6 +62,10 @@ def exact_number(value) -> Fraction:
     raise UnitError(f"expected a number, got {value!r}", "write a finite number")
 
 
+# radians: how close (per quarter turn) a value must be to a multiple of pi/2 to be taken as exactly that
+RIGHT_ANGLE_SNAP = 1e-12
+
+
 class Angle:
     """An exact angle. ``degrees`` is a Fraction when written in degrees, else None; ``radians`` a float."""
 
@@ -76,6 +80,11 @@ class Angle:
 
     @classmethod
     def from_radians(cls, rad: float) -> "Angle":
+        """A radian value within RIGHT_ANGLE_SNAP of a multiple of 90 deg is that multiple, exactly: "3.141592653589793
+        rad" is 180 deg (so structural tests and exact zeros see the value, not how it was written)."""
+        quarter = round(float(rad) / (math.pi / 2))
+        if abs(float(rad) - quarter * (math.pi / 2)) <= RIGHT_ANGLE_SNAP * max(1, abs(quarter)):
+            return cls.from_degrees(Fraction(90 * quarter))
         return cls(None, float(rad))
 
     def __repr__(self) -> str:

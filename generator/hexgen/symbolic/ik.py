@@ -30,6 +30,8 @@ def supports_analytic_ik(model: LegModel) -> str | None:
         return "analytic IK needs gamma_2 = 0 and alpha_2 = +-90 deg"
     if j3.alpha.degrees != 0 or c.alpha.degrees != 0:
         return "analytic IK needs alpha_3 = 0 and contact alpha = 0"
+    if j3.d == 0 or c.d == 0:
+        return "analytic IK needs a nonzero d_3 and contact d (the two pitch links)"
     return None
 
 

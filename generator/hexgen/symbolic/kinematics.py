@@ -43,9 +43,7 @@ def build_chain(prog: Program, model: LegModel, cq, sq, first_constant=IDENTITY)
     R_prev, p_prev = IDENTITY
     for i, joint in enumerate(model.joints):
         const = first_constant if i == 0 else constant_part(joint.gamma, joint.b, joint.alpha, joint.d)
-        c0, s0 = cos_sin(joint.theta_offset)
-        theta_c = prog.let(cq[i] * c0 - sq[i] * s0) if s0 != 0 else cq[i]
-        theta_s = prog.let(sq[i] * c0 + cq[i] * s0) if s0 != 0 else sq[i]
+        theta_c, theta_s = _offset_cos_sin(prog, cq[i], sq[i], joint.theta_offset)
         R, p = compose(const, joint_part(theta_c, theta_s, joint.r))
         R, p = prog.let_matrix(R), prog.let_matrix(p)
         rel_R.append(R)
@@ -56,6 +54,15 @@ def build_chain(prog: Program, model: LegModel, cq, sq, first_constant=IDENTITY)
     c = model.contact
     cR, cp = compose(constant_part(c.gamma, c.b, c.alpha, c.d), joint_part(*cos_sin(c.theta), c.r))
     return Chain(tuple(rel_R), tuple(rel_p), tuple(abs_R), tuple(abs_p), cR, cp)
+
+
+def _offset_cos_sin(prog: Program, cq, sq, offset):
+    """cos and sin of theta = q + offset from those of q. Only a zero offset leaves them as they are:
+    an exact 180 deg has sin = 0 too, but flips both signs (cos(q + pi) = -cos q)."""
+    c0, s0 = cos_sin(offset)
+    if c0 == 1 and s0 == 0:
+        return cq, sq
+    return prog.let(cq * c0 - sq * s0), prog.let(sq * c0 + cq * s0)
 
 
 def contact_position(prog: Program, chain: Chain) -> sp.Matrix:
