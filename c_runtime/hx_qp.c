@@ -12,10 +12,25 @@
 #include "hx_qp.h"
 
 #define HX_QP_INF ((hx_real)1e30f)
-/* ||d2||^2 <= HX_QP_DEPENDENT ||d||^2: the constraint is linearly dependent on the active ones */
+/* ||d2||^2 <= HX_QP_DEPENDENT ||d||^2: the constraint is linearly dependent on the active ones. A ratio,
+ * so independent of how long the row is in the scaled variables; in float 64 eps (|d2| / |d| below ~1e-3),
+ * since 1e4 eps there called rows with 3 % of their norm outside the active span dependent. */
+#if HX_REAL_IS_FLOAT
+#define HX_QP_DEPENDENT ((hx_real)64 * HX_REAL_EPSILON)
+#else
 #define HX_QP_DEPENDENT ((hx_real)1e4 * HX_REAL_EPSILON)
+#endif
 /* violations below HX_QP_DEGENERATE (relative) of a dependent constraint are round-off (sqrt(eps)-ish) */
 #define HX_QP_DEGENERATE ((hx_real)1e4 * HX_REAL_EPSILON + (hx_real)1e-8)
+
+/* sum |a_i b_i|: the scale of the rounding error of a . b (unlike |a| |b|, it does not grow with a long
+ * row along directions where the point has no component -- a leg's null direction in the scaled space) */
+static hx_real dot_abs(const hx_real *a, const hx_real *b, int n) {
+  hx_real s = 0;
+  int i;
+  for (i = 0; i < n; ++i) s += hx_fabs(a[i] * b[i]);
+  return s;
+}
 
 static hx_real dot(const hx_real *a, const hx_real *b, int n) {
   hx_real s = 0;
@@ -375,7 +390,7 @@ int hx_qp_solve(const hx_qp_problem *p, hx_qp_work *w, hx_real *x, hx_real *y, i
         *iterations = iter;
         return HX_QP_NONFINITE;
       }
-      if (t >= HX_QP_INF && pick >= p->me && -s <= HX_QP_DEGENERATE * (1 + hx_fabs(b) + hx_sqrt(dot(w->np, w->np, n) * dot(x, x, n)))) {
+      if (t >= HX_QP_INF && pick >= p->me && -s <= HX_QP_DEGENERATE * (1 + hx_fabs(b) + dot_abs(w->np, x, n))) {
         /* degenerate: the constraint depends on the active ones and is violated by round-off only;
          * leave it out until the active set changes */
         w->added[pick] = 2;

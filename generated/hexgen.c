@@ -554,7 +554,10 @@ int hx_robot_inverse_dynamics(const hx_real q[HX_NUM_JOINTS], const hx_real qd[H
   hx_real cs[2 * HX_NUM_JOINTS];
   int status;
   int checked; /* 1 when some input is not below 2^504: the results are then checked */
-  if (wrench == NULL) return HX_ERR_NULL;
+  if (wrench == NULL) {
+    if (tau != NULL) hx_rt_zero(tau, HX_NUM_JOINTS);   /* outputs zeroed on every error, the other one too */
+    return HX_ERR_NULL;
+  }
   hx_rt_zero(wrench, 6);
   if (tau == NULL) return HX_ERR_NULL;
   if ((status = hx_entry_status(0, q == NULL || qd == NULL || qdd == NULL || f == NULL || g == NULL || omega == NULL || domega == NULL || accel == NULL)) != HX_OK)
@@ -575,7 +578,10 @@ int hx_robot_inverse_dynamics_unloaded(const hx_real q[HX_NUM_JOINTS], const hx_
   hx_real cs[2 * HX_NUM_JOINTS];
   int status;
   int checked; /* 1 when some input is not below 2^504: the results are then checked */
-  if (wrench == NULL) return HX_ERR_NULL;
+  if (wrench == NULL) {
+    if (tau != NULL) hx_rt_zero(tau, HX_NUM_JOINTS);   /* outputs zeroed on every error, the other one too */
+    return HX_ERR_NULL;
+  }
   hx_rt_zero(wrench, 6);
   if (tau == NULL) return HX_ERR_NULL;
   if ((status = hx_entry_status(0, q == NULL || qd == NULL || qdd == NULL || g == NULL || omega == NULL || domega == NULL || accel == NULL)) != HX_OK)

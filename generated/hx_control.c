@@ -107,6 +107,7 @@ static void hx_platform_correction(const hx_control_input *in, hx_control_worksp
 }
 
 static int hx_control_inputs_ok(const hx_control_input *in) {
+  const unsigned all = (1u << HX_NUM_LEGS) - 1u;
   int k;
   const hx_real *required[] = {in->q, in->qd, in->x_d, in->xd_d, in->xdd_d, in->gravity, in->omega, in->domega,
                                in->accel, in->kp, in->kv};
@@ -127,7 +128,16 @@ static int hx_control_inputs_ok(const hx_control_input *in) {
   for (k = 0; k < 3 * HX_NUM_LEGS; ++k)
     if (in->kp[k] < 0 || in->kv[k] < 0) return HX_ERR_BAD_PARAMETER;
   if (in->platform_servo != 0 && in->platform_servo != 1) return HX_ERR_BAD_PARAMETER;
-  if (in->damping < 0 || !(in->mu > 0) || in->transfer < 0 || in->transfer > 1) return HX_ERR_BAD_PARAMETER;
+  if (in->damping < 0 || !(in->mu > 0) || in->mu > HX_FDP_MU_MAX || in->transfer < 0 || in->transfer > 1 ||
+      in->f_min < 0 || (in->sides != 0 && (in->sides < 3 || in->sides > HX_FDP_MAX_SIDES)))
+    return HX_ERR_BAD_PARAMETER;
+  /* every input is validated whatever the mask: with no supporting foot the force distribution is not
+   * called, so its own checks cannot stand in for these */
+  if ((in->contact_mask & ~all) != 0 || (in->fixed_mask & ~in->contact_mask) != 0) return HX_ERR_BAD_PARAMETER;
+  if (in->tau_max != NULL) {
+    for (k = 0; k < HX_NUM_JOINTS; ++k)
+      if (!(in->tau_max[k] > 0)) return HX_ERR_BAD_PARAMETER;
+  }
   return HX_OK;
 }
 
@@ -204,7 +214,8 @@ int hx_control_step(const hx_control_input *in, hx_control_output *out, hx_contr
     fdp.sides = in->sides;
     fdp.f_min = in->f_min;
     out->fdp_status = hx_fdp_solve(&fdp, &ws->fdp, &ws->fdp_work);
-    if (out->fdp_status == HX_ERR_BAD_PARAMETER || out->fdp_status == HX_ERR_NULL)
+    if (out->fdp_status == HX_ERR_BAD_PARAMETER || out->fdp_status == HX_ERR_NULL ||
+        out->fdp_status == HX_ERR_NONFINITE_INPUT || out->fdp_status == HX_ERR_NONFINITE_OUTPUT)
       return hx_control_fail(out, out->fdp_status);
     if (out->fdp_status != HX_OK && first == HX_OK) first = out->fdp_status;
     out->fdp_iterations = ws->fdp.iterations;
@@ -235,7 +246,8 @@ int hx_control_step(const hx_control_input *in, hx_control_output *out, hx_contr
     }
   }
   if (out->saturated_mask != 0 && first == HX_OK) first = HX_ERR_SATURATED;
-  if (!hx_rt_all_finite(out->tau, HX_NUM_JOINTS) || !hx_rt_all_finite(out->f, 3 * HX_NUM_LEGS))
+  /* every output finite, or none given: offsetof covers the hx_real block that hx_control_fail zeroes */
+  if (!hx_rt_all_finite((const hx_real *)out, (int)(offsetof(hx_control_output, saturated_mask) / sizeof(hx_real))))
     return hx_control_fail(out, HX_ERR_NONFINITE_OUTPUT);
   return first;
 }

@@ -99,12 +99,14 @@ typedef struct {
  * Returns
  *   HX_OK                    every output valid;
  *   HX_ERR_NULL, HX_ERR_NONFINITE_INPUT, HX_ERR_BAD_PARAMETER (negative gain, transfer outside [0, 1],
- *                            mu <= 0, damping < 0, platform_servo not 0 or 1, masks naming legs that do not
- *                            exist, fixed feet that do not support) or HX_ERR_NONFINITE_OUTPUT: outputs zeroed, tau = 0;
+ *                            mu <= 0 or > HX_FDP_MU_MAX, damping < 0, f_min < 0, sides not 0 or 3..HX_FDP_MAX_SIDES,
+ *                            a tau_max <= 0, platform_servo not 0 or 1, masks naming legs that do not exist,
+ *                            fixed feet that do not support -- all checked whatever the contact mask) or
+ *                            HX_ERR_NONFINITE_OUTPUT (any output would not be finite): outputs zeroed, tau = 0;
  *   otherwise the first degradation met, with tau finite, within limits and safe to apply:
  *   HX_ERR_SINGULAR          a leg's J J^T had no usable inverse: that leg used damped least squares
  *                            with lambda = max(damping, 1e-3 m) (singular_mask);
- *   HX_ERR_INFEASIBLE, HX_ERR_TOO_FEW_FEET, HX_ERR_COLLINEAR_FEET, HX_ERR_MAX_ITER
+ *   HX_ERR_INFEASIBLE, HX_ERR_TOO_FEW_FEET, HX_ERR_COLLINEAR_FEET, HX_ERR_MAX_ITER, HX_ERR_INACCURATE
  *                            the force distribution failed (fdp_status): f holds its fallback, or zeros;
  *   HX_ERR_SATURATED         a torque was clamped (saturated_mask).
  */

@@ -150,6 +150,56 @@ static hx_real hx_objective_value(const hx_fdp_input *in, const hx_fdp_workspace
   return total;
 }
 
+/* Relative tolerance of the post-condition check, in each constraint's own units (hx_fdp.h). */
+#define HX_FDP_CHECK_TOL ((hx_real)1e-9)
+
+static hx_real hx_norm3(const hx_real *v) { return hx_sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+/* 1 if the forces out->f satisfy what hx_fdp.h promises for HX_OK, each within HX_FDP_CHECK_TOL of its
+ * own scale: equilibrium (N, N*m), every friction facet and the contact bound (N) of each free foot, every
+ * torque limit (N*m) of a supporting leg, and finite outputs. Checked on the forces themselves, not on the
+ * QP's scaled variables, so round-off allowances inside the solver can never turn into newtons here. */
+static int hx_fdp_postcondition(const hx_fdp_input *in, const hx_fdp_output *out, const hx_fdp_workspace *ws,
+                                const hx_real *tau_max, int sides) {
+  hx_real s[6], force_scale = 1, moment_scale = 1;
+  int j, k, r;
+  if (!hx_rt_all_finite(out->f, 3 * HX_NUM_LEGS) || !hx_rt_all_finite(out->tau, HX_NUM_JOINTS) ||
+      !hx_rt_all_finite(out->cone_margin, HX_NUM_LEGS) || !hx_rt_all_finite(&out->objective, 1)) {
+    return 0;
+  }
+  for (k = 0; k < 6; ++k) s[k] = in->wrench[k];
+  for (k = 0; k < 3; ++k) {
+    force_scale += hx_fabs(in->wrench[k]);
+    moment_scale += hx_fabs(in->wrench[3 + k]);
+  }
+  for (j = 0; j < HX_NUM_LEGS; ++j) {
+    const hx_real *fj = out->f + 3 * j, *Jj = ws->J + j * 3 * HX_LEG_DOF;
+    hx_real fn;
+    if (!hx_bit(in->contact_mask, j)) continue;
+    hx_add_wrench(s, in->foot + 3 * j, fj);
+    fn = hx_norm3(fj);
+    force_scale += fn;
+    moment_scale += hx_norm3(in->foot + 3 * j) * fn;
+    for (r = 0; r < HX_LEG_DOF; ++r) {
+      hx_real t = -(Jj[r] * fj[0] + Jj[HX_LEG_DOF + r] * fj[1] + Jj[2 * HX_LEG_DOF + r] * fj[2]);
+      hx_real col = hx_sqrt(Jj[r] * Jj[r] + Jj[HX_LEG_DOF + r] * Jj[HX_LEG_DOF + r] + Jj[2 * HX_LEG_DOF + r] * Jj[2 * HX_LEG_DOF + r]);
+      hx_real t0 = in->tau_offset ? in->tau_offset[j * HX_LEG_DOF + r] : 0, tm = tau_max[j * HX_LEG_DOF + r];
+      if (hx_fabs(t0 + t) > tm + HX_FDP_CHECK_TOL * (1 + tm + hx_fabs(t0) + col * fn)) return 0;
+    }
+    if (hx_bit(in->fixed_mask, j)) continue;   /* fixed feet carry the given transfer * f_prev */
+    if (fj[2] < in->f_min - HX_FDP_CHECK_TOL * (1 + fn + in->f_min)) return 0;
+    for (r = 0; r < sides; ++r) {
+      hx_real lhs = hx_facets[sides - 3][r][0] * fj[0] + hx_facets[sides - 3][r][1] * fj[1];
+      hx_real rhs = in->mu * hx_facet_apothem[sides - 3] * fj[2];
+      if (lhs > rhs + HX_FDP_CHECK_TOL * (1 + (1 + in->mu) * fn)) return 0;
+    }
+  }
+  for (k = 0; k < 3; ++k) {
+    if (hx_fabs(s[k]) > HX_FDP_CHECK_TOL * force_scale || hx_fabs(s[3 + k]) > HX_FDP_CHECK_TOL * moment_scale) return 0;
+  }
+  return 1;
+}
+
 static int hx_fdp_fail(hx_fdp_output *out, int status) {
   hx_rt_zero(out->f, 3 * HX_NUM_LEGS);
   hx_rt_zero(out->tau, HX_NUM_JOINTS);
@@ -183,7 +233,7 @@ int hx_fdp_solve(const hx_fdp_input *in, hx_fdp_output *out, hx_fdp_workspace *w
     return HX_ERR_NONFINITE_INPUT;
   }
   sides = in->sides == 0 ? 4 : in->sides;
-  if (!(in->mu > 0) || sides < 3 || sides > HX_FDP_MAX_SIDES || in->transfer < 0 || in->transfer > 1 || in->f_min < 0 ||
+  if (!(in->mu > 0) || in->mu > HX_FDP_MU_MAX || sides < 3 || sides > HX_FDP_MAX_SIDES || in->transfer < 0 || in->transfer > 1 || in->f_min < 0 ||
       (in->contact_mask & ~all) != 0 || (in->fixed_mask & ~in->contact_mask) != 0 ||
       (in->objective != HX_FDP_OBJECTIVE_FORCE && in->objective != HX_FDP_OBJECTIVE_TORQUE)) {
     return HX_ERR_BAD_PARAMETER;
@@ -385,5 +435,11 @@ int hx_fdp_solve(const hx_fdp_input *in, hx_fdp_output *out, hx_fdp_workspace *w
   }
   out->residual = hx_equilibrium_residual(in, out->f);
   out->iterations = iterations;
+  if (status == HX_OK && !hx_fdp_postcondition(in, out, ws, tau_max, sides)) return hx_fdp_fail(out, HX_ERR_INACCURATE);
+  if (status != HX_OK && !(hx_rt_all_finite(out->f, 3 * HX_NUM_LEGS) && hx_rt_all_finite(out->tau, HX_NUM_JOINTS) &&
+                           hx_rt_all_finite(out->cone_margin, HX_NUM_LEGS) && hx_rt_all_finite(&out->objective, 1) &&
+                           hx_rt_all_finite(&out->residual, 1))) {
+    return hx_fdp_fail(out, HX_ERR_NONFINITE_OUTPUT);
+  }
   return status;
 }

@@ -48,6 +48,10 @@ extern "C" {
 #define HX_ERR_TOO_FEW_FEET 10  /* fewer than 3 free supporting feet for a full 6-D wrench */
 #define HX_ERR_COLLINEAR_FEET 11 /* the free supporting feet are collinear: moments about their line cannot be balanced */
 #define HX_ERR_MAX_ITER 12      /* iteration bound reached (should not happen; outputs zeroed) */
+#define HX_ERR_INACCURATE 14    /* the solution broke a promised constraint by more than HX_FDP_CHECK_TOL (outputs zeroed) */
+
+/* Largest friction coefficient accepted (beyond it the pyramid is numerically a half-space). */
+#define HX_FDP_MU_MAX 1000
 
 typedef struct {
   unsigned contact_mask;     /* bit j set: foot j supports */
@@ -91,12 +95,18 @@ typedef struct {
 
 /*
  * Solve the force distribution.
- * Returns HX_OK; HX_ERR_NULL, HX_ERR_NONFINITE_INPUT, HX_ERR_BAD_PARAMETER, HX_ERR_TOO_FEW_FEET,
- * HX_ERR_COLLINEAR_FEET, HX_ERR_MAX_ITER, HX_ERR_NONFINITE_OUTPUT (overflow inside the solve from
- * extreme finite inputs) (outputs zeroed); or HX_ERR_INFEASIBLE, in which case `out`
- * holds the documented fallback: the forces that minimise the objective plus 1e4 |A G + W|^2 subject
- * to friction and contact (and the torque limits when those alone can still hold), with
- * out->residual telling how far from equilibrium they are. Never NaN.
+ * HX_OK means checked, not assumed: before returning it the forces are tested against every promise
+ * above in its own units (equilibrium in N and N*m, friction facets and f_min in N, torque limits in
+ * N*m), each within a relative tolerance HX_FDP_CHECK_TOL (1e-9 in double, 1e-4 in float) of that
+ * constraint's scale (e.g. 1 + tau_max + |J column| |f| for a torque row), and every output is finite.
+ * Returns HX_OK; HX_ERR_NULL, HX_ERR_NONFINITE_INPUT, HX_ERR_BAD_PARAMETER (also mu > HX_FDP_MU_MAX),
+ * HX_ERR_TOO_FEW_FEET, HX_ERR_COLLINEAR_FEET, HX_ERR_MAX_ITER, HX_ERR_NONFINITE_OUTPUT (overflow from
+ * extreme finite inputs), HX_ERR_INACCURATE (the check above failed) -- outputs zeroed for all of these;
+ * or HX_ERR_INFEASIBLE, in which case `out` holds the documented fallback: the forces minimising
+ * objective + (rho / 2) |A G + W|^2 in the QP's scaled variables, rho = 1e4 in double and 1e2 in float
+ * (lower so that I + rho E^T E stays well conditioned in single precision), subject to friction and
+ * contact (and the torque limits when those alone can still hold), with out->residual telling how far
+ * from equilibrium they are. Finite, or HX_ERR_NONFINITE_OUTPUT.
  */
 int hx_fdp_solve(const hx_fdp_input *in, hx_fdp_output *out, hx_fdp_workspace *ws);
 
