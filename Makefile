@@ -78,7 +78,7 @@ firmware-test: deps-firmware $(PY)
 
 # firmware-test + flash/RAM/stack/heap/soft-float/instruction figures -> docs/firmware.md, build/firmware/report.json
 firmware-report: deps-firmware $(PY)
-	$(VENV)/bin/hexgen firmware report $(CONFIG)
+	$(VENV)/bin/hexgen firmware report $(CONFIG) --doc docs/firmware.md
 
 FUZZ_SECONDS ?= 300
 fuzz: deps-firmware $(PY)

@@ -13,6 +13,41 @@ from pathlib import Path
 from . import __version__
 
 
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value} is not positive: give at least 1")
+    return value
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if not 0 <= value <= 2**31 - 1:
+        raise argparse.ArgumentTypeError(f"{value} is outside 0 .. 2147483647")
+    return value
+
+
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds") from None
+    if not (value > 0 and value < float("inf")):
+        raise argparse.ArgumentTypeError(f"{text} is not a positive, finite number of seconds")
+    return value
+
+
+# The optional extras a command may need, by the module that is missing.
+EXTRAS = {"mujoco": "sim", "matplotlib": "sim", "PIL": "sim", "qpsolvers": "verify", "quadprog": "verify",
+          "daqp": "verify", "clarabel": "verify", "osqp": "verify", "pinocchio": "bench"}
+
+
 def _progress(quiet: bool):
     t0 = time.perf_counter()
 
@@ -34,6 +69,8 @@ def cmd_generate(args) -> int:
     total_ops = sum(k.ops.total for k in result.kernels)
     say(f"wrote {len(result.files)} files to {out} ({len(result.kernels)} kernels, {total_ops} ops in all; "
         f"symbolic {result.seconds_symbolic:.2f} s, emit {result.seconds_emit:.2f} s)")
+    if out.kept:
+        print(f"hexgen: kept what hexgen did not write in {out}: {', '.join(out.kept)}", file=sys.stderr)
     return 0
 
 
@@ -78,15 +115,32 @@ def cmd_verify(args) -> int:
     return 1 if failed else 0
 
 
+def write_file_atomically(path: Path, text: str, flag: str) -> None:
+    """Write one file through a hidden temporary beside it; a clear error (and nothing left) otherwise."""
+    from .emit.writer import OutputFolderError
+    path = Path(path)
+    if path.is_dir():
+        raise OutputFolderError(f"{flag} {path} is a folder; pass a file name, e.g. {path / 'robot.xml'}")
+    if not path.parent.is_dir():
+        raise OutputFolderError(f"{flag} {path}: the folder {path.parent} does not exist; create it first")
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.hexgen-tmp-", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
 def cmd_export(args) -> int:
     from .description import load_robot
     from .export import robot_to_mjcf, robot_to_urdf
     robot = load_robot(args.config)
     text = robot_to_urdf(robot) if args.format == "urdf" else robot_to_mjcf(robot, fixed_base=args.fixed_base)
     out = Path(args.output)
-    tmp = out.with_name(f".{out.name}.hexgen-tmp")
-    tmp.write_text(text)
-    os.replace(tmp, out)
+    write_file_atomically(out, text, "-o")
     print(f"wrote {args.format.upper()} of {robot.name} to {out}", file=sys.stderr)
     return 0
 
@@ -105,6 +159,9 @@ def cmd_simulate(args) -> int:
     scenario = load_scenario(args.scenario).with_overrides(terrain=args.terrain, duration=args.duration, seed=args.seed)
     check_scenario(scenario)
     out = Path(args.output)
+    if out.exists() and not out.is_dir():
+        from .emit.writer import OutputFolderError
+        raise OutputFolderError(f"-o {out} is a file; pass a folder for the run's log, summary and plots")
     try:
         result = simulate(robot, scenario, args.plant, out, say=say, quiet=args.quiet,
                           animate_fps=args.fps if args.animate else 0.0)
@@ -146,10 +203,8 @@ def cmd_firmware(args) -> int:
                       f"vs host {v['max_host_diff']:.2e}  {'ok' if v['passed'] else 'FAIL'}")
         return 0 if all(r.passed for r in reports.values()) else 1
     result = firmware.report(robot, folder, say, fuzz_seconds=args.seconds)
-    doc = Path(args.doc)
-    tmp = doc.with_name(f".{doc.name}.tmp")
-    tmp.write_text(markdown(result))
-    os.replace(tmp, doc)
+    doc = Path(args.doc) if args.doc else folder / "firmware.md"   # inside -o unless asked otherwise
+    write_file_atomically(doc, markdown(result), "--doc")
     for row in result["figures"]:
         print(f"[{'met ' if row['met'] else 'MISS'}] {row['figure']}: {row['value']} (limit {row['limit']})")
     print(f"wrote {folder / 'report.json'} and {doc}")
@@ -197,8 +252,8 @@ def main(argv=None) -> int:
     p.add_argument("--generated", help="verify this already generated folder instead of regenerating")
     p.add_argument("--library", help="with --generated: load this built libhexgen.so instead of building one "
                                      "(e.g. a sanitizer build)")
-    p.add_argument("--samples", type=int, default=100, help="random states per leg and check (default: 100)")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--samples", type=_positive_int, default=100, help="random states per leg and check (default: 100)")
+    p.add_argument("--seed", type=_seed, default=0)
     p.add_argument("--no-mujoco", action="store_true", help="skip the MuJoCo reference")
     p.add_argument("--precision", choices=("double", "float"), default="double",
                    help="float: verify a single-precision build against the double references (its error budget)")
@@ -218,12 +273,12 @@ def main(argv=None) -> int:
     p.add_argument("--scenario", default="configs/crawl_paper.toml", help="walking scenario (TOML)")
     p.add_argument("--plant", choices=("model", "mujoco"), default="mujoco")
     p.add_argument("--terrain", choices=("flat", "uneven", "steps"), help="override the scenario's terrain")
-    p.add_argument("--duration", type=float, help="override the scenario's duration (s)")
-    p.add_argument("--seed", type=int, help="override the scenario's seed (terrain, initial errors)")
+    p.add_argument("--duration", type=_seconds, help="override the scenario's duration (s)")
+    p.add_argument("--seed", type=_seed, help="override the scenario's seed (terrain, initial errors)")
     p.add_argument("-o", "--output", default="build/sim", help="output folder (default: build/sim)")
     p.add_argument("--no-plots", action="store_true")
     p.add_argument("--animate", action="store_true", help="MuJoCo plant: also write walk.gif (off-screen OSMesa)")
-    p.add_argument("--fps", type=float, default=10.0, help="animation frames per simulated second (default 10)")
+    p.add_argument("--fps", type=_seconds, default=10.0, help="animation frames per simulated second (default 10)")
     p.add_argument("-q", "--quiet", action="store_true")
     p.set_defaults(func=cmd_simulate)
 
@@ -232,8 +287,8 @@ def main(argv=None) -> int:
     p.add_argument("config", nargs="?", default="configs/hexapod_paper.toml")
     p.add_argument("--target", action="append", help="test only these targets (repeatable; default: all)")
     p.add_argument("-o", "--output", default="build/firmware")
-    p.add_argument("--doc", default="docs/firmware.md", help="report: where to write the Markdown report")
-    p.add_argument("--seconds", type=int, default=20, help="fuzz (and report's fuzz run): duration (default 20 s)")
+    p.add_argument("--doc", help="report: where to write the Markdown report (default: OUTPUT/firmware.md)")
+    p.add_argument("--seconds", type=_positive_int, default=20, help="fuzz (and report's fuzz run): duration (default 20 s)")
     p.add_argument("-q", "--quiet", action="store_true")
     p.set_defaults(func=cmd_firmware)
 
@@ -257,6 +312,25 @@ def main(argv=None) -> int:
     except BuildError as e:
         print(f"hexgen: {e}", file=sys.stderr)
         return 3
+    except ModuleNotFoundError as e:
+        extra = EXTRAS.get((e.name or "").split(".")[0])
+        fix = f"pip install 'hexgen[{extra}]'" if extra else f"pip install {e.name}"
+        print(f"hexgen {args.command}: needs the Python package {e.name!r}, which is not installed; {fix}", file=sys.stderr)
+        return 2
+    except OSError as e:
+        where = f" {e.filename}" if getattr(e, "filename", None) else ""
+        print(f"hexgen {args.command}: cannot use{where}: {e.strerror or e}; check the path and its permissions",
+              file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("hexgen: interrupted", file=sys.stderr)
+        return 130
+    except Exception as e:   # the last resort: one line, never a traceback (HEXGEN_TRACEBACK=1 shows it)
+        if os.environ.get("HEXGEN_TRACEBACK"):
+            raise
+        print(f"hexgen {args.command}: internal error ({type(e).__name__}: {e}); please report it with the command "
+              "and its input (HEXGEN_TRACEBACK=1 shows where)", file=sys.stderr)
+        return 70
 
 
 if __name__ == "__main__":

@@ -6,6 +6,7 @@ Every problem is reported as a DescriptionError naming the file, the dotted fiel
 from __future__ import annotations
 
 import math
+import re
 import tomllib
 from fractions import Fraction
 from pathlib import Path
@@ -14,9 +15,10 @@ import numpy as np
 
 from .errors import DescriptionError
 from .model import Body, Joint, Leg, LegModel, Link, MdhRow, Mount, Robot
-from .units import Angle, UnitError, exact_number, parse_angle, parse_quantity, unit_factor
+from .units import Angle, UnitError, check_range, exact_number, parse_angle, parse_quantity, unit_factor
 
 FORMAT_VERSION = 1
+MAX_LEGS = 31
 _ZERO = Fraction(0)
 
 
@@ -68,8 +70,9 @@ class _Reader:
     def string(self, value, field: str) -> str:
         if not isinstance(value, str) or not value.strip():
             self.fail(field, f"expected a non-empty string, got {value!r}", "write a name in quotes")
-        if not value.replace("_", "a").isalnum() or not value[0].isalpha():
-            self.fail(field, f"{value!r} is not an identifier", "use letters, digits and '_', starting with a letter")
+        if not re.fullmatch(r"[A-Za-z][A-Za-z0-9_]{0,47}", value):
+            self.fail(field, f"{value!r} is not a valid name", "use at most 48 ASCII letters, digits and '_', "
+                      "starting with a letter (names become C identifiers)")
         return value
 
     def vector(self, value, field: str, dimension: str) -> tuple[Fraction, Fraction, Fraction]:
@@ -78,7 +81,14 @@ class _Reader:
         xyz = t["xyz"]
         if not isinstance(xyz, list) or len(xyz) != 3:
             self.fail(f"{field}.xyz", f"expected 3 numbers, got {xyz!r}", "write xyz = [x, y, z]")
-        return tuple(self.number(v, f"{field}.xyz[{i}]") * factor for i, v in enumerate(xyz))
+        return tuple(self.ranged(self.number(v, f"{field}.xyz[{i}]") * factor, dimension, f"{field}.xyz[{i}]", v)
+                     for i, v in enumerate(xyz))
+
+    def ranged(self, value: Fraction, dimension: str, field: str, written) -> Fraction:
+        try:
+            return check_range(value, dimension, f"{written!r}")
+        except UnitError as e:
+            self.fail(field, e.problem, e.fix)
 
     def inertia(self, value, field: str):
         """An inertia tensor: {unit, xx, yy, zz[, xy, xz, yz]} or {unit, matrix = 3x3}. Checked physical."""
@@ -90,7 +100,8 @@ class _Reader:
             rows = t["matrix"]
             if not isinstance(rows, list) or len(rows) != 3 or any(not isinstance(r, list) or len(r) != 3 for r in rows):
                 self.fail(f"{field}.matrix", "expected a 3x3 array", "write matrix = [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]")
-            m = [[self.number(v, f"{field}.matrix[{i}][{j}]") * factor for j, v in enumerate(r)] for i, r in enumerate(rows)]
+            m = [[self.ranged(self.number(v, f"{field}.matrix[{i}][{j}]") * factor, "inertia", f"{field}.matrix[{i}][{j}]", v)
+                  for j, v in enumerate(r)] for i, r in enumerate(rows)]
             for i in range(3):
                 for j in range(i + 1, 3):
                     if m[i][j] != m[j][i]:
@@ -99,7 +110,8 @@ class _Reader:
         else:
             t = self.table(value, field, ("unit", "xx", "yy", "zz"), ("xy", "xz", "yz"))
             factor = self._unit(t["unit"], f"{field}.unit", "inertia")
-            g = {k: self.number(t.get(k, 0), f"{field}.{k}") * factor for k in ("xx", "yy", "zz", "xy", "xz", "yz")}
+            g = {k: self.ranged(self.number(t.get(k, 0), f"{field}.{k}") * factor, "inertia", f"{field}.{k}", t.get(k, 0))
+                 for k in ("xx", "yy", "zz", "xy", "xz", "yz")}
             m = [[g["xx"], g["xy"], g["xz"]], [g["xy"], g["yy"], g["yz"]], [g["xz"], g["yz"], g["zz"]]]
         eig = np.linalg.eigvalsh(np.array(m, dtype=float))
         scale = max(abs(eig).max(), 1e-300)
@@ -125,17 +137,14 @@ def load_robot(path: str | Path) -> Robot:
     """Load and validate a robot description. Raises DescriptionError on any problem."""
     path = Path(path)
     rd = _Reader(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as e:
-        raise DescriptionError(path, "(file)", f"cannot read the file: {e.strerror}", "check the path") from None
+    text = read_text_file(path, "a TOML robot description")
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise DescriptionError(path, "(syntax)", f"not valid TOML: {e}", "fix the TOML syntax at the position given") from None
 
     top = rd.table(data, "", ("format", "robot", "body", "contact", "leg_models", "legs"))
-    if top["format"] != FORMAT_VERSION:
+    if type(top["format"]) is not int or top["format"] != FORMAT_VERSION:   # true == 1 in Python: not a format
         rd.fail("format", f"unsupported format {top['format']!r}", f"write format = {FORMAT_VERSION}")
     robot_t = rd.table(top["robot"], "robot", ("name", "gravity"))
     name = rd.string(robot_t["name"], "robot.name")
@@ -165,15 +174,42 @@ def load_robot(path: str | Path) -> Robot:
         if leg_name in seen:
             rd.fail(f"{f}.name", f"duplicate leg name {leg_name!r} (also legs[{seen[leg_name]}])", "give every leg a unique name")
         seen[leg_name] = i
-        if t["model"] not in models:
+        upper = next((k for k in seen if k.upper() == leg_name.upper() and k != leg_name), None)
+        if upper is not None:
+            rd.fail(f"{f}.name", f"leg name {leg_name!r} differs from legs[{seen[upper]}] {upper!r} only in case",
+                    "leg names become upper-case C macros (HX_LEG_...): make them differ in more than case")
+        if not isinstance(t["model"], str) or t["model"] not in models:
             rd.fail(f"{f}.model", f"unknown leg model {t['model']!r}", f"use one of: {', '.join(sorted(models))}")
         group = rd.string(t.get("gait_group", "all"), f"{f}.gait_group")
         legs.append(Leg(leg_name, models[t["model"]], _mount(rd, t["mount"], f"{f}.mount"), group))
+    if len(legs) > MAX_LEGS:
+        rd.fail("legs", f"{len(legs)} legs; hexgen supports at most {MAX_LEGS}",
+                f"describe at most {MAX_LEGS} legs (contact masks are 32-bit unsigned integers, one bit per leg)")
     dofs = {leg.model.dof for leg in legs}
     if len(dofs) != 1:
         rd.fail("legs", f"legs have different joint counts {sorted(dofs)}", "all legs of one robot must have the same number of joints")
     used = tuple(m for k, m in models.items() if any(leg.model is m for leg in legs))
     return Robot(name, str(path), gravity, friction, body, used, tuple(legs))
+
+
+def read_text_file(path: Path, what: str) -> str:
+    """A UTF-8 text file, with one-line errors for what is not one (binary, UTF-16, Latin-1, a BOM)."""
+    try:
+        raw = path.read_bytes()
+    except OSError as e:
+        raise DescriptionError(path, "(file)", f"cannot read the file: {e.strerror}",
+                               "check the path (it must be a readable file)") from None
+    if raw.startswith(b"\xef\xbb\xbf"):
+        raise DescriptionError(path, "(file)", "starts with a UTF-8 byte-order mark", "save it as UTF-8 without a BOM")
+    if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
+        raise DescriptionError(path, "(file)", "is UTF-16 text", "save it as UTF-8")
+    if b"\x00" in raw:
+        raise DescriptionError(path, "(file)", f"is a binary file, not {what}", f"pass {what}")
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise DescriptionError(path, "(file)", f"is not UTF-8 text (byte {e.start} is 0x{raw[e.start]:02x})",
+                               "save it as UTF-8 (e.g. iconv -f latin1 -t utf-8)") from None
 
 
 def _mount(rd: _Reader, value, field: str) -> Mount:

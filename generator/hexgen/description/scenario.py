@@ -12,7 +12,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from .errors import DescriptionError
-from .loader import _Reader
+from .loader import _Reader, read_text_file
 
 TERRAINS = ("flat", "uneven", "steps")
 TRANSFERS = ("cosine", "linear")
@@ -72,14 +72,13 @@ _SECTIONS = {
 def load_scenario(path: str | Path) -> Scenario:
     path = Path(path)
     rd = _Reader(path)
+    text = read_text_file(path, "a scenario TOML file (e.g. configs/crawl_paper.toml)")
     try:
-        data = tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        rd.fail("(file)", "not found", "pass the path of a scenario TOML file, e.g. configs/crawl_paper.toml")
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         rd.fail("(file)", f"not valid TOML: {e}", "fix the TOML syntax at the position given")
     rd.table(data, "", ("format",) + tuple(_SECTIONS))
-    if data["format"] != 1:
+    if type(data["format"]) is not int or data["format"] != 1:
         rd.fail("format", f"unsupported format {data['format']!r}", "write format = 1")
     t = {name: rd.table(data[name], name, req, opt) for name, (req, opt) in _SECTIONS.items()}
 
@@ -143,10 +142,33 @@ def load_scenario(path: str | Path) -> Scenario:
     return sc
 
 
+# Sizes a scenario may ask for: beyond them a run takes hours or the terrain millions of bumps.
+MAX_DURATION = 600.0          # s
+MAX_STEPS = 2_000_000         # simulation timesteps in one run
+MIN_WAVELENGTH = 0.02         # m
+MAX_PATH = 100.0              # m
+
+
 def check_scenario(sc: Scenario) -> None:
-    """Cross-field checks (also after command-line overrides)."""
+    """Range and cross-field checks, run on the file's values and again after command-line overrides."""
     def fail(field, problem, fix):
         raise DescriptionError(sc.source, field, problem, fix)
+    if not (isinstance(sc.duration, float) and math.isfinite(sc.duration) and 0 < sc.duration <= MAX_DURATION):
+        fail("gait.duration", f"{sc.duration!r} s is outside (0, {MAX_DURATION:g}] s",
+             f"give a duration between a few seconds and {MAX_DURATION:g} s (--duration on the command line too)")
+    if isinstance(sc.seed, bool) or not isinstance(sc.seed, int) or not 0 <= sc.seed <= 2**31 - 1:
+        fail("terrain.seed", f"{sc.seed!r} is outside [0, 2^31 - 1]", "use a whole number from 0 to 2147483647 (--seed too)")
+    if sc.duration / sc.timestep > MAX_STEPS:
+        fail("simulation.timestep", f"{sc.duration:g} s at {sc.timestep:g} s steps is {sc.duration / sc.timestep:.3g} steps "
+             f"(limit {MAX_STEPS:g})", "use a longer timestep or a shorter duration")
+    if sc.terrain != "flat" and sc.terrain_wavelength < MIN_WAVELENGTH:
+        fail("terrain.wavelength", f"{sc.terrain_wavelength:g} m is below {MIN_WAVELENGTH:g} m",
+             f"use a wavelength of at least {MIN_WAVELENGTH * 100:g} cm (finer terrain than a foot is noise)")
+    length = math.hypot(sc.end[0] - sc.start[0], sc.end[1] - sc.start[1])
+    if not length > 0:
+        fail("path.end", "the end equals the start", "make path.end differ from path.start (the crawl needs a direction)")
+    if length > MAX_PATH:
+        fail("path.end", f"the path is {length:g} m long (limit {MAX_PATH:g} m)", "plan a shorter crawl")
     period = 1.0 / sc.control_rate
     if sc.timestep > period * (1 + 1e-9):
         fail("simulation.timestep", f"{sc.timestep:g} s is longer than the control period {period:g} s",

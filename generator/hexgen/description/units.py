@@ -58,8 +58,53 @@ def exact_number(value) -> Fraction:
             raise UnitError(f"{value} is not a finite number", "write a finite number")
         return Fraction(repr(value))  # the decimal the user wrote, not the binary float
     if isinstance(value, str) and re.fullmatch(_NUMBER, value.strip()):
-        return Fraction(value.strip())
+        return bounded_fraction(value.strip())
     raise UnitError(f"expected a number, got {value!r}", "write a finite number")
+
+
+# Every number of a description is within these magnitudes (SI, or as written for plain numbers):
+# beyond them a float overflows or underflows in the generated C, and an exact Fraction of a huge
+# exponent takes minutes to build. Dimensions with a tighter physical range are bounded in RANGES.
+MAX_EXPONENT = 30
+MAX_MAGNITUDE = Fraction(10) ** 12
+MIN_MAGNITUDE = Fraction(1, 10 ** 15)
+RANGES: dict[str, Fraction] = {
+    "length": Fraction(1000), "mass": Fraction(10 ** 5), "inertia": Fraction(10 ** 5), "angle": Fraction(36000),
+    "torque": Fraction(10 ** 6), "force": Fraction(10 ** 7), "acceleration": Fraction(10 ** 4),
+    "angular_velocity": Fraction(10 ** 4), "time": Fraction(10 ** 5), "frequency": Fraction(10 ** 6),
+}
+
+
+def bounded_fraction(text: str, dimension: str = "", unit: str = "") -> Fraction:
+    """Fraction(text) for a decimal number whose magnitude is supported (0, or MIN..MAX_MAGNITUDE);
+    the exponent is checked before the Fraction is built, so "1e-100000000" is refused at once."""
+    m = re.fullmatch(r"[+-]?(\d*)\.?(\d*)(?:[eE]([+-]?\d+))?", text)
+    if m is None:
+        raise UnitError(f"cannot read {text!r} as a number", "write a finite number")
+    exponent_digits = (m.group(3) or "0").lstrip("+-")
+    digits = len((m.group(1) + m.group(2)).lstrip("0"))
+    shown = f"{text} {unit}".strip()
+    if len(exponent_digits) > 4 or abs(int(m.group(3) or 0)) > MAX_EXPONENT or digits > 40:
+        raise UnitError(f"{shown} is outside the supported range", _range_fix(dimension))
+    value = Fraction(text)
+    if value != 0 and not MIN_MAGNITUDE <= abs(value) <= MAX_MAGNITUDE:
+        raise UnitError(f"{shown} is outside the supported range", _range_fix(dimension))
+    return value
+
+
+def _range_fix(dimension: str) -> str:
+    if dimension in RANGES:
+        unit = "deg" if dimension == "angle" else f"{_example(dimension)} (SI)"
+        return f"write 0 or a magnitude between 1e-15 and {float(RANGES[dimension]):g} {unit}"
+    return "write 0 or a magnitude between 1e-15 and 1e12"
+
+
+def check_range(value: Fraction, dimension: str, shown: str) -> Fraction:
+    """An SI value of `dimension` within RANGES (and not a nonzero value below MIN_MAGNITUDE)."""
+    limit = RANGES.get(dimension, MAX_MAGNITUDE)
+    if value != 0 and not MIN_MAGNITUDE <= abs(value) <= limit:
+        raise UnitError(f"{shown} is outside the supported range", _range_fix(dimension))
+    return value
 
 
 # radians: how close (per quarter turn) a value must be to a multiple of pi/2 to be taken as exactly that
@@ -112,8 +157,8 @@ def parse_quantity(value, dimension: str) -> Fraction:
     if not m:
         raise UnitError(f"cannot read {value!r} as \"<number> <unit>\"",
                         f"write e.g. \"1.0 {_example(dimension)}\"")
-    number, unit = Fraction(m.group(1)), m.group(2)
-    return number * unit_factor(unit, dimension)
+    number, unit = bounded_fraction(m.group(1), dimension, m.group(2)), m.group(2)
+    return check_range(number * unit_factor(unit, dimension), dimension, value.strip())
 
 
 def unit_factor(unit: str, dimension: str) -> Fraction:
@@ -134,8 +179,9 @@ def parse_angle(value) -> Angle:
     if not isinstance(value, str) or not _QUANTITY.match(value):
         raise UnitError(f"cannot read {value!r} as an angle", "write e.g. \"-90 deg\" or \"0.5 rad\"")
     m = _QUANTITY.match(value)
-    number, unit = Fraction(m.group(1)), m.group(2)
+    number, unit = bounded_fraction(m.group(1), "angle", m.group(2)), m.group(2)
     unit_factor(unit, "angle")
+    check_range(number if unit == "deg" else number * 180 / Fraction(math.pi), "angle", value.strip())
     return Angle.from_degrees(number) if unit == "deg" else Angle.from_radians(float(number))
 
 

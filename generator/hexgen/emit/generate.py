@@ -12,7 +12,7 @@ from ..symbolic.ik import supports_analytic_ik
 from .bounds import free_input_exponent
 from .c_printer import is_polynomial, kernel_body, op_count
 from .casadi_bridge import to_casadi
-from .render import KernelSpec, PortSpec, render_files, template_context
+from .render import KernelSpec, PortSpec, check_identifiers, render_files, template_context
 
 
 @dataclass(frozen=True)
@@ -70,6 +70,7 @@ def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, p
     """
     if precision not in ("double", "float"):
         raise ValueError(f"unknown precision {precision!r}: use double or float")
+    check_identifiers(robot)
     t_sym = t_emit = 0.0
     kernels, unsupported = [], []
     for model in robot.leg_models:

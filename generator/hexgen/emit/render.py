@@ -14,6 +14,7 @@ import jinja2
 import sympy
 
 from .. import __version__
+from ..description.errors import DescriptionError
 from ..description.model import Robot
 from ..description.units import Angle
 from .c_printer import OpCount
@@ -99,6 +100,29 @@ def _mount_numeric(robot: Robot):
         p = [R[0][0] * d, R[1][0] * d, b]
         out.append((R, p))
     return out
+
+
+# Identifiers the templates define whatever the description says: a leg or model name must not make one again.
+BUILT_IN_MACROS = {"HX_LEG_DOF"}
+ROBOT_KERNELS = ("hxk_robot_inverse_dynamics", "hxk_robot_inverse_dynamics_unloaded")
+
+
+def check_identifiers(robot: Robot) -> None:
+    """Every C identifier made from a description's names is unique: one clear error naming both fields
+    otherwise (leg `dof` would redefine HX_LEG_DOF; model `robot` or `a` + `a_mass` would define a kernel twice)."""
+    owner: dict[str, str] = {name: "(built into hexgen)" for name in BUILT_IN_MACROS | set(ROBOT_KERNELS)}
+
+    def claim(identifier: str, field: str, fix: str):
+        if identifier in owner:
+            raise DescriptionError(robot.source, field, f"makes the C identifier {identifier}, which "
+                                   f"{owner[identifier]} makes too", fix)
+        owner[identifier] = field
+
+    for i, leg in enumerate(robot.legs):
+        claim(f"HX_LEG_{leg.name.upper()}", f"legs[{i}].name", "rename the leg")
+    for m in robot.leg_models:
+        for kind in KERNEL_ORDER:
+            claim(f"hxk_{m.name}_{kind}", f"leg_models.{m.name}", "rename the leg model (e.g. add a suffix like _leg)")
 
 
 def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: list[tuple[str, str]],

@@ -1,0 +1,225 @@
+"""Bad input, the classes of the outside report: every one is a one-line error naming the file, the field or
+flag and the fix, exit != 0, no traceback, nothing half-written; and nothing of the user's is lost."""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from hexgen.cli import main
+from hexgen.description import DescriptionError, load_robot
+from hexgen.emit.generate import generate
+
+from conftest import CONFIGS, PAPER
+
+SCENARIO = CONFIGS / "crawl_paper.toml"
+
+
+def run(capsys, *argv):
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    assert "Traceback" not in out + err
+    return code, out, err
+
+
+def mutate(tmp_path: Path, old: str, new: str, count: int = 1, source: Path = PAPER, name="robot.toml") -> Path:
+    text = source.read_text()
+    assert old in text, old
+    path = tmp_path / name
+    path.write_text(text.replace(old, new, count))
+    return path
+
+
+@pytest.mark.parametrize("raw, words", [
+    (b"\xef\xbb\xbf" + PAPER.read_bytes(), "byte-order mark"),
+    (PAPER.read_text().encode("utf-16"), "UTF-16"),
+    ("# d\u00e9j\u00e0\n".encode("latin-1") + PAPER.read_bytes(), "not UTF-8"),
+    (bytes(range(256)) * 4, "binary"),
+])
+def test_files_that_are_not_utf8_toml(tmp_path, capsys, raw, words):
+    path = tmp_path / "robot.toml"
+    path.write_bytes(raw)
+    code, _, err = run(capsys, "info", path)
+    assert code == 2 and words in err and str(path) in err and "fix:" in err
+
+
+@pytest.mark.parametrize("old, new, field", [
+    ('model = "paper_leg"', 'model = ["paper_leg"]', "legs[0].model"),
+    ('model = "paper_leg"', 'model = {x = 1}', "legs[0].model"),
+    ('format = 1', 'format = true', "format"),
+    ('mass = "3.9 kg"', 'mass = "1e400 kg"', "body.mass"),
+    ('mass = "3.9 kg"', 'mass = "1e-400 kg"', "body.mass"),
+    ('mass = "3.9 kg"', 'mass = "1e-20 kg"', "body.mass"),
+    ('xx = 0.021125', 'xx = "1e400"', "body.inertia.xx"),
+    ('friction = 0.6', 'friction = "1e400"', "contact.friction"),
+    ('lower = "-60 deg"', 'lower = "-1e400 deg"', "joints[0].lower"),
+    ('torque_max = "4 N*m"', 'torque_max = "1e400 N*m"', "joints[0].torque_max"),
+    ('d = "0.20 m"', 'd = "1e300 m"', "joints[2].d"),
+    ('name = "front_left"', 'name = "stra\u00dfe"', "legs[0].name"),
+    ('name = "front_left"', 'name = "leg\u00b2"', "legs[0].name"),
+    ('name = "rear_left"', 'name = "FRONT_LEFT"', "legs[1].name"),
+])
+def test_description_values_out_of_class(tmp_path, capsys, old, new, field):
+    path = mutate(tmp_path, old, new)
+    code, _, err = run(capsys, "info", path)
+    assert code == 2 and field in err and "fix:" in err, err
+
+
+def test_huge_exponents_are_refused_at_once(tmp_path, capsys):
+    path = mutate(tmp_path, 'mass = "3.9 kg"', 'mass = "1e-100000000 kg"')
+    t0 = time.perf_counter()
+    code, _, err = run(capsys, "info", path)
+    assert code == 2 and "body.mass" in err and time.perf_counter() - t0 < 2
+
+
+@pytest.mark.parametrize("old, new, field", [
+    ('name = "front_left"', 'name = "dof"', "legs[0].name"),
+])
+def test_names_that_would_collide_in_c(tmp_path, capsys, old, new, field):
+    path = mutate(tmp_path, old, new)
+    code, _, err = run(capsys, "generate", path, "-o", tmp_path / "out", "-q")
+    assert code == 2 and field in err and "HX_LEG_DOF" in err and not (tmp_path / "out").exists()
+
+
+def test_a_leg_model_named_after_a_robot_kernel(tmp_path):
+    text = PAPER.read_text().replace("paper_leg", "robot")
+    path = tmp_path / "robot.toml"
+    path.write_text(text)
+    with pytest.raises(DescriptionError, match="hxk_robot_inverse_dynamics"):
+        generate(load_robot(path))
+
+
+def test_too_many_legs(tmp_path, capsys):
+    text = PAPER.read_text()
+    leg = text[text.index("[[legs]]"):text.index("[[legs]]", text.index("[[legs]]") + 1)]
+    path = tmp_path / "robot.toml"
+    path.write_text(text + "".join(leg.replace('"front_left"', f'"extra{i}"') for i in range(27)))
+    code, _, err = run(capsys, "info", path)
+    assert code == 2 and "at most 31" in err
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(position=st.integers(0, 10_000), junk=st.sampled_from(['"', "[", "]", "=", "nan", "1e999", '"1e-99999 kg"',
+                                                              "true", "{}", "\u00e9", "\x00", '"x"', "-", "[[legs]]"]))
+def test_random_mutations_give_clear_errors_never_tracebacks(tmp_path, capsys, position, junk):
+    text = PAPER.read_text()
+    cut = position % len(text)
+    path = tmp_path / "robot.toml"
+    path.write_text(text[:cut] + junk + text[cut + 1:])
+    code, out, err = run(capsys, "info", path)
+    assert code in (0, 2), err
+    if code == 2:
+        assert "fix:" in err or "hexgen:" in err
+
+
+def test_verify_refuses_zero_samples(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["verify", str(PAPER), "--samples", "0"])
+    assert e.value.code == 2
+    assert "not positive" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("flag, value", [("--duration", "nan"), ("--duration", "inf"), ("--seed", "-1"),
+                                         ("--seed", str(2**70))])
+def test_simulate_flags_are_range_checked(capsys, flag, value):
+    with pytest.raises(SystemExit) as e:
+        main(["simulate", "--scenario", str(SCENARIO), flag, value, "-o", "/nonexistent/never"])
+    assert e.value.code == 2
+
+
+@pytest.mark.parametrize("old, new, field", [
+    ('duration = "15 s"', 'duration = "1e6 s"', "gait.duration"),
+    ('wavelength = "0.3 m"', 'wavelength = "0.3 mm"', "terrain.wavelength"),
+])
+def test_scenario_sizes_are_bounded(tmp_path, capsys, old, new, field):
+    path = mutate(tmp_path, old, new, source=SCENARIO, name="scenario.toml")
+    t0 = time.perf_counter()
+    code, _, err = run(capsys, "simulate", "--scenario", path, "-q", "-o", tmp_path / "out")
+    assert code == 2 and field in err and time.perf_counter() - t0 < 10
+    assert not (tmp_path / "out").exists()
+
+
+def test_scenario_with_start_equal_to_end(tmp_path, capsys):
+    path = mutate(tmp_path, 'end = { unit = "m", xy = [0.1, 0.3] }', 'end = { unit = "m", xy = [0, 0] }',
+                  source=SCENARIO, name="scenario.toml")
+    code, _, err = run(capsys, "simulate", "--scenario", path, "-q", "-o", tmp_path / "out")
+    assert code == 2 and "path.end" in err
+
+
+def test_a_scenario_that_is_a_folder_or_garbage(tmp_path, capsys):
+    code, _, err = run(capsys, "simulate", "--scenario", tmp_path, "-q", "-o", tmp_path / "out")
+    assert code == 2 and "scenario" in err
+    garbage = tmp_path / "g.toml"
+    garbage.write_bytes(b"\x00\x01\x02garbage")
+    code, _, err = run(capsys, "simulate", "--scenario", garbage, "-q", "-o", tmp_path / "out")
+    assert code == 2 and "binary" in err
+
+
+def test_export_to_a_missing_folder_or_onto_a_folder(tmp_path, capsys):
+    code, _, err = run(capsys, "export", PAPER, "--format", "mjcf", "-o", tmp_path / "nodir" / "x.xml")
+    assert code == 2 and "does not exist" in err
+    code, _, err = run(capsys, "export", PAPER, "--format", "mjcf", "-o", tmp_path)
+    assert code == 2 and "is a folder" in err
+    assert not [p for p in tmp_path.iterdir() if "hexgen-tmp" in p.name]
+
+
+def test_simulate_into_a_file(tmp_path, capsys):
+    target = tmp_path / "file"
+    target.write_text("mine")
+    code, _, err = run(capsys, "simulate", "--scenario", SCENARIO, "-q", "-o", target)
+    assert code == 2 and "is a file" in err and target.read_text() == "mine"
+
+
+def test_generate_below_a_file(tmp_path, capsys):
+    f = tmp_path / "file"
+    f.write_text("x")
+    code, _, err = run(capsys, "generate", PAPER, "-o", f / "sub", "-q")
+    assert code == 2 and "is a file" in err
+
+
+def test_verify_with_a_library_that_is_not_one(tmp_path, capsys):
+    fake = tmp_path / "libhexgen.so"
+    fake.write_text("not a library")
+    gen = tmp_path / "gen"
+    assert run(capsys, "generate", PAPER, "-o", gen, "-q")[0] == 0
+    code, _, err = run(capsys, "verify", PAPER, "--generated", gen, "--library", fake, "-q")
+    assert code == 2 and "libhexgen.so" in err
+
+
+def test_regenerating_keeps_what_the_user_put_there(tmp_path, capsys):
+    gen = tmp_path / "gen"
+    assert run(capsys, "generate", PAPER, "-o", gen, "-q")[0] == 0
+    (gen / "my_notes.c").write_text("/* mine */")
+    code, _, err = run(capsys, "generate", PAPER, "-o", gen, "-q")
+    assert code == 0 and "my_notes.c" in err and (gen / "my_notes.c").read_text() == "/* mine */"
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".gen.hexgen")]
+
+
+def test_a_run_killed_between_the_renames_loses_nothing(tmp_path, capsys):
+    """What a killed write_tree can leave: the old folder renamed aside, the new one never moved in."""
+    gen = tmp_path / "gen"
+    assert run(capsys, "generate", PAPER, "-o", gen, "-q")[0] == 0
+    (gen / "my_notes.c").write_text("/* mine */")
+    os.rename(gen, tmp_path / ".gen.hexgen-old-killed")
+    (tmp_path / ".gen.hexgen-tmp-killed").mkdir()
+    assert run(capsys, "generate", PAPER, "-o", gen, "-q")[0] == 0
+    assert (gen / "my_notes.c").read_text() == "/* mine */" and (gen / "hexgen.h").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["gen"]
+
+
+def test_missing_optional_dependency_names_the_extra(monkeypatch, capsys):
+    import builtins
+    real_import = builtins.__import__
+
+    def no_mujoco(name, *args, **kwargs):
+        if name == "mujoco" or name.startswith("mujoco."):
+            raise ModuleNotFoundError("No module named 'mujoco'", name="mujoco")
+        return real_import(name, *args, **kwargs)
+    monkeypatch.setattr(builtins, "__import__", no_mujoco)
+    code, _, err = run(capsys, "simulate", "--scenario", SCENARIO, "--duration", "1", "-q", "-o", "/tmp/hexgen-no-mujoco")
+    assert code == 2 and "hexgen[sim]" in err
