@@ -22,6 +22,7 @@ const char *hx_status_string(int status) {
     case 11: return "supporting feet are collinear";
     case 12: return "iteration bound reached";
     case 13: return "a torque was clamped to its limit";
+    case 14: return "the solution broke a promised constraint beyond the stated tolerance";
     default: return "unknown status";
   }
 }

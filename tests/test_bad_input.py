@@ -223,3 +223,16 @@ def test_missing_optional_dependency_names_the_extra(monkeypatch, capsys):
     monkeypatch.setattr(builtins, "__import__", no_mujoco)
     code, _, err = run(capsys, "simulate", "--scenario", SCENARIO, "--duration", "1", "-q", "-o", "/tmp/hexgen-no-mujoco")
     assert code == 2 and "hexgen[sim]" in err
+
+
+def test_a_one_joint_leg_builds_warning_free_and_verifies(tmp_path):
+    """RHex-like legs: one joint each. M is then constant, and its kernel must still compile under -Werror."""
+    from hexgen.check.verify import format_table, verify
+    from conftest import build_library
+    text = PAPER.read_text()
+    path = tmp_path / "one_joint.toml"
+    path.write_text(text[:text.index("# Joint 2 (femur")] + text[text.index("# Contact point"):])
+    robot, _, lib = build_library(path, tmp_path / "build")
+    assert robot.leg_dof == 1
+    results = verify(robot, lib, samples=5, seed=1)
+    assert not [r for r in results if not r.passed and not r.skipped], format_table(results)

@@ -219,12 +219,22 @@ def _identities(robot, lib, samples, seed):
     return out
 
 
+def _gravity_torque_scale(leg) -> float:
+    """Size of a leg's gravity torques (N*m): its mass times 9.81 m/s^2 times the sum of its MDH lengths."""
+    rows = list(leg.model.joints) + [leg.model.contact]
+    reach = sum(abs(float(x)) for r in rows for x in (r.b or 0, r.d or 0, r.r)) + abs(float(leg.mount.d))
+    return sum(float(j.link.mass) for j in leg.model.joints) * 9.81 * max(reach, 1e-3)
+
+
 def _against_mujoco(robot, lib, samples, seed):
     st = _State(robot, seed)
     fixed = mujoco_reference.MujocoFixedBase(robot)
     floating = mujoco_reference.MujocoFloatingBase(robot)
     names = ("mass_matrix", "bias", "fk", "jacobian")
     acc = {k: _Accumulator(k, "MuJoCo (fixed base)", ROUND_OFF) for k in names}
+    # bias relative to the size of its terms, not of its value: a one-joint leg about a vertical axis has
+    # a bias of exactly 0, which both sides get to round-off (the gravity terms' size: m |g| reach)
+    acc["bias"].floor = max(_gravity_torque_scale(leg) for leg in robot.legs)
     n = robot.leg_dof
     for _ in range(samples):
         legs = [st.leg(leg) for leg in robot.legs]
