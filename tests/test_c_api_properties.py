@@ -13,6 +13,7 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from hexgen.build.model import build_model
+from hexgen.check.fdp_checks import promise_violation
 from hexgen.check.reference import LegReference
 from hexgen.description import load_robot
 
@@ -33,34 +34,15 @@ def build(request, tmp_path_factory):
     return robot, lib, request.param, [LegReference(leg) for leg in robot.legs]
 
 
-def _facets(sides):
-    a = 2 * np.pi * np.arange(sides) / sides
-    return np.cos(a), np.sin(a), math.cos(math.pi / sides)
-
-
 def check_fdp_promise(robot, refs, q, contact, wrench, mu, tau_max, sides, f_min, res, tol):
-    """Independent check of an HX_OK answer: equilibrium, friction facets, contact, torque limits."""
-    f = res.f
-    assert np.all(np.isfinite(f)) and np.all(np.isfinite(res.tau)) and np.all(np.isfinite(res.cone_margin))
-    s = wrench.astype(float).copy()
-    fs, ms = 1 + np.abs(wrench[:3]).sum(), 1 + np.abs(wrench[3:]).sum()
-    c, sn, ap = _facets(sides or 4)
-    for j in range(robot.num_legs):
-        if j not in contact:
-            assert np.all(f[j] == 0)
-            continue
-        p = refs[j].fk(q[j])
-        J = refs[j].jacobian(q[j])
-        s[:3] += f[j]
-        s[3:] += np.cross(p, f[j])
-        fn = np.linalg.norm(f[j])
-        fs, ms = fs + fn, ms + np.linalg.norm(p) * fn
-        assert f[j][2] >= f_min - tol * (1 + fn + f_min), (j, f[j])
-        assert np.all(c * f[j][0] + sn * f[j][1] <= mu * ap * f[j][2] + tol * (1 + (1 + mu) * fn)), (j, f[j])
-        tau = -J.T @ f[j]
-        cols = np.linalg.norm(J, axis=0)
-        assert np.all(np.abs(tau) <= tau_max[j] + tol * (1 + tau_max[j] + cols * fn)), (j, tau, tau_max[j])
-    assert np.all(np.abs(s[:3]) <= tol * fs) and np.all(np.abs(s[3:]) <= tol * ms), s
+    """Independent check of an HX_OK answer on the NumPy reference Jacobians: equilibrium, friction facets,
+    contact, torque limits, each within tol of its own scale; swing feet carry nothing."""
+    assert np.all(np.isfinite(res.tau)) and np.all(np.isfinite(res.cone_margin))
+    assert all(np.all(res.f[j] == 0) for j in range(robot.num_legs) if j not in contact)
+    foot = [r.fk(qj) for r, qj in zip(refs, q)]
+    J = [r.jacobian(qj) for r, qj in zip(refs, q)]
+    worst = promise_violation(contact, foot, J, wrench, mu, tau_max, res.f, sides or 4, f_min)
+    assert worst <= tol, (worst, res.f)
 
 
 def all_zero(res):

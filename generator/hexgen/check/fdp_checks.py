@@ -44,6 +44,31 @@ def fdp_scenes(robot, samples: int, seed: int):
         yield masks[k % len(masks)], q, foot, J, W, tau_max, float(robot.friction)
 
 
+def promise_violation(contact, foot, J, wrench, mu, tau_max, f, sides: int = 4, f_min: float = 0.0) -> float:
+    """Largest violation of what hx_fdp.h promises for HX_OK, each constraint divided by its own scale as
+    the header states it (so <= HX_FDP_CHECK_TOL means kept): equilibrium, friction facets, f_min, torque
+    limits (with -J^T f from the given Jacobians, e.g. the NumPy reference's), and finiteness (inf if not)."""
+    f = np.asarray(f, float).reshape(-1, 3)
+    if not np.all(np.isfinite(f)):
+        return float("inf")
+    a = 2 * np.pi * np.arange(sides) / sides
+    c, sn, ap = np.cos(a), np.sin(a), np.cos(np.pi / sides)
+    s = np.asarray(wrench, float).copy()
+    fs, ms = 1 + np.abs(s[:3]).sum(), 1 + np.abs(s[3:]).sum()
+    worst = 0.0
+    for j in contact:
+        fn = float(np.linalg.norm(f[j]))
+        s[:3] += f[j]
+        s[3:] += np.cross(foot[j], f[j])
+        fs, ms = fs + fn, ms + float(np.linalg.norm(foot[j])) * fn
+        worst = max(worst, (f_min - f[j][2]) / (1 + fn + f_min))
+        worst = max(worst, float(np.max(c * f[j][0] + sn * f[j][1] - mu * ap * f[j][2])) / (1 + (1 + mu) * fn))
+        tm = np.asarray(tau_max[j], float)
+        excess = np.abs(-np.asarray(J[j]).T @ f[j]) - tm
+        worst = max(worst, float(np.max(excess / (1 + tm + np.linalg.norm(J[j], axis=0) * fn))))
+    return max(worst, float(np.max(np.abs(s[:3]))) / fs, float(np.max(np.abs(s[3:]))) / ms)
+
+
 def check_fdp(robot, lib, samples: int, seed: int, make_result, accumulator):
     if lib.num_legs < 3:
         return []
@@ -53,8 +78,13 @@ def check_fdp(robot, lib, samples: int, seed: int, make_result, accumulator):
         return [make_result("fdp", f"{s} (same QP)", why, tol) for s, tol in names]
     accs = {s: accumulator("fdp", f"{s} (same QP)", tol) for s, tol in names}
     feas = accumulator("fdp", "infeasible iff quadprog finds none", 0.5)
+    # HX_OK's promise, checked on every OK answer with the NumPy Jacobians (the header's tolerance)
+    promise = accumulator("fdp", "OK => constraints hold (NumPy J)", 1e-4 if lib.precision == "float" else 1e-9)
+    promise.floor = 1.0   # the violation is already relative to each constraint's scale
     for contact, q, foot, J, W, tau_max, mu in fdp_scenes(robot, samples, seed):
         res = lib.fdp_solve(contact, foot, q.reshape(-1), W, mu)
+        if res.status == 0:
+            promise.add(max(promise_violation(contact, foot, J, W, mu, tau_max, res.f), 0.0), 0.0)
         qp = build_qp(contact, foot, J, W, mu, tau_max)
         for solver, acc in accs.items():
             try:
@@ -65,4 +95,4 @@ def check_fdp(robot, lib, samples: int, seed: int, make_result, accumulator):
                 feas.add(float((x is None) != (res.status == HX_ERR_INFEASIBLE)), 0.0)
             if x is not None and res.status == 0:
                 acc.add(res.f, qp.forces(x))
-    return [a.r for a in accs.values()] + [feas.r]
+    return [a.r for a in accs.values()] + [feas.r, promise.r]

@@ -111,7 +111,7 @@ def verify(robot: Robot, lib: HexgenLibrary, samples: int = 100, seed: int = 0, 
 
 def _as_float_budget(r: CheckResult) -> CheckResult:
     """A row of a float build's table: round-off rows get FLOAT_BUDGET, finite-difference rows are skipped."""
-    if r.skipped or r.reference.startswith(("quadprog", "daqp", "clarabel", "infeasible")):
+    if r.skipped or r.reference.startswith(("quadprog", "daqp", "clarabel", "infeasible", "OK =>")):
         return r
     if r.tolerance == FINITE_DIFF:
         return CheckResult(r.check, r.reference, 0, 0.0, 0.0, r.tolerance, skipped="finite differences need double")
