@@ -13,24 +13,24 @@ from pathlib import Path
 from . import __version__
 
 
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{value} is not positive: give at least 1")
-    return value
+def _int_in(lo: int, hi: int | None = None):
+    """An argparse type: a whole number in [lo, hi] (hi None: no upper bound)."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+        if value < lo:
+            raise argparse.ArgumentTypeError(f"{value} is not positive: give at least {lo}" if lo == 1
+                                             else f"{value} is below {lo}")
+        if hi is not None and value > hi:
+            raise argparse.ArgumentTypeError(f"{value} is outside {lo} .. {hi}")
+        return value
+    return parse
 
 
-def _seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if not 0 <= value <= 2**31 - 1:
-        raise argparse.ArgumentTypeError(f"{value} is outside 0 .. 2147483647")
-    return value
+_positive_int = _int_in(1)
+_seed = _int_in(0, 2**31 - 1)
 
 
 def _seconds(text: str) -> float:
