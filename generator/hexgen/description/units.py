@@ -62,10 +62,12 @@ def exact_number(value) -> Fraction:
     raise UnitError(f"expected a number, got {value!r}", "write a finite number")
 
 
-# Every number of a description is within these magnitudes (SI, or as written for plain numbers):
-# beyond them a float overflows or underflows in the generated C, and an exact Fraction of a huge
-# exponent takes minutes to build. Dimensions with a tighter physical range are bounded in RANGES.
-MAX_EXPONENT = 30
+# Every number of a description is below these magnitudes (SI, or as written for plain numbers):
+# beyond them a float overflows in the generated C, and an exact Fraction of a huge exponent takes
+# minutes to build. Dimensions with a tighter physical range are bounded in RANGES. Tiny values are
+# fine (CAD writes products of inertia of 1e-20), except where a field must be positive: there a value
+# below MIN_MAGNITUDE is refused, since it is 0 in practice (the loader checks that).
+MAX_EXPONENT = 60
 MAX_MAGNITUDE = Fraction(10) ** 12
 MIN_MAGNITUDE = Fraction(1, 10 ** 15)
 RANGES: dict[str, Fraction] = {
@@ -76,8 +78,8 @@ RANGES: dict[str, Fraction] = {
 
 
 def bounded_fraction(text: str, dimension: str = "", unit: str = "") -> Fraction:
-    """Fraction(text) for a decimal number whose magnitude is supported (0, or MIN..MAX_MAGNITUDE);
-    the exponent is checked before the Fraction is built, so "1e-100000000" is refused at once."""
+    """Fraction(text) for a decimal number of at most MAX_MAGNITUDE with an exponent within +-MAX_EXPONENT,
+    checked before the Fraction is built, so "1e-100000000" is refused at once."""
     m = re.fullmatch(r"[+-]?(\d*)\.?(\d*)(?:[eE]([+-]?\d+))?", text)
     if m is None:
         raise UnitError(f"cannot read {text!r} as a number", "write a finite number")
@@ -87,7 +89,7 @@ def bounded_fraction(text: str, dimension: str = "", unit: str = "") -> Fraction
     if len(exponent_digits) > 4 or abs(int(m.group(3) or 0)) > MAX_EXPONENT or digits > 40:
         raise UnitError(f"{shown} is outside the supported range", _range_fix(dimension))
     value = Fraction(text)
-    if value != 0 and not MIN_MAGNITUDE <= abs(value) <= MAX_MAGNITUDE:
+    if abs(value) > MAX_MAGNITUDE:
         raise UnitError(f"{shown} is outside the supported range", _range_fix(dimension))
     return value
 
@@ -95,14 +97,13 @@ def bounded_fraction(text: str, dimension: str = "", unit: str = "") -> Fraction
 def _range_fix(dimension: str) -> str:
     if dimension in RANGES:
         unit = "deg" if dimension == "angle" else f"{_example(dimension)} (SI)"
-        return f"write 0 or a magnitude between 1e-15 and {float(RANGES[dimension]):g} {unit}"
-    return "write 0 or a magnitude between 1e-15 and 1e12"
+        return f"write a magnitude of at most {float(RANGES[dimension]):g} {unit}, exponents within +-{MAX_EXPONENT}"
+    return f"write a magnitude of at most 1e12, exponents within +-{MAX_EXPONENT}"
 
 
 def check_range(value: Fraction, dimension: str, shown: str) -> Fraction:
-    """An SI value of `dimension` within RANGES (and not a nonzero value below MIN_MAGNITUDE)."""
-    limit = RANGES.get(dimension, MAX_MAGNITUDE)
-    if value != 0 and not MIN_MAGNITUDE <= abs(value) <= limit:
+    """An SI value of `dimension` within RANGES."""
+    if abs(value) > RANGES.get(dimension, MAX_MAGNITUDE):
         raise UnitError(f"{shown} is outside the supported range", _range_fix(dimension))
     return value
 
