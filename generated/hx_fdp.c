@@ -153,6 +153,13 @@ static hx_real hx_objective_value(const hx_fdp_input *in, const hx_fdp_workspace
 /* Relative tolerance of the post-condition check, in each constraint's own units (hx_fdp.h). */
 #define HX_FDP_CHECK_TOL ((hx_real)1e-9)
 
+/* 1 if every hx_real output is finite. */
+static int hx_fdp_outputs_finite(const hx_fdp_output *out) {
+  return hx_rt_all_finite(out->f, 3 * HX_NUM_LEGS) && hx_rt_all_finite(out->tau, HX_NUM_JOINTS) &&
+         hx_rt_all_finite(out->cone_margin, HX_NUM_LEGS) && hx_rt_all_finite(&out->objective, 1) &&
+         hx_rt_all_finite(&out->residual, 1);
+}
+
 static hx_real hx_norm3(const hx_real *v) { return hx_sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
 /* 1 if the forces out->f satisfy what hx_fdp.h promises for HX_OK, each within HX_FDP_CHECK_TOL of its
@@ -163,10 +170,7 @@ static int hx_fdp_postcondition(const hx_fdp_input *in, const hx_fdp_output *out
                                 const hx_real *tau_max, int sides) {
   hx_real s[6], force_scale = 1, moment_scale = 1;
   int j, k, r;
-  if (!hx_rt_all_finite(out->f, 3 * HX_NUM_LEGS) || !hx_rt_all_finite(out->tau, HX_NUM_JOINTS) ||
-      !hx_rt_all_finite(out->cone_margin, HX_NUM_LEGS) || !hx_rt_all_finite(&out->objective, 1)) {
-    return 0;
-  }
+  if (!hx_fdp_outputs_finite(out)) return 0;
   for (k = 0; k < 6; ++k) s[k] = in->wrench[k];
   for (k = 0; k < 3; ++k) {
     force_scale += hx_fabs(in->wrench[k]);
@@ -436,10 +440,6 @@ int hx_fdp_solve(const hx_fdp_input *in, hx_fdp_output *out, hx_fdp_workspace *w
   out->residual = hx_equilibrium_residual(in, out->f);
   out->iterations = iterations;
   if (status == HX_OK && !hx_fdp_postcondition(in, out, ws, tau_max, sides)) return hx_fdp_fail(out, HX_ERR_INACCURATE);
-  if (status != HX_OK && !(hx_rt_all_finite(out->f, 3 * HX_NUM_LEGS) && hx_rt_all_finite(out->tau, HX_NUM_JOINTS) &&
-                           hx_rt_all_finite(out->cone_margin, HX_NUM_LEGS) && hx_rt_all_finite(&out->objective, 1) &&
-                           hx_rt_all_finite(&out->residual, 1))) {
-    return hx_fdp_fail(out, HX_ERR_NONFINITE_OUTPUT);
-  }
+  if (status != HX_OK && !hx_fdp_outputs_finite(out)) return hx_fdp_fail(out, HX_ERR_NONFINITE_OUTPUT);
   return status;
 }

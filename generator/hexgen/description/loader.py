@@ -15,7 +15,7 @@ import numpy as np
 
 from .errors import DescriptionError
 from .model import Body, Joint, Leg, LegModel, Link, MdhRow, Mount, Robot
-from .units import MIN_MAGNITUDE, Angle, UnitError, check_range, exact_number, parse_angle, parse_quantity, unit_factor
+from .units import MIN_MAGNITUDE, Angle, UnitError, check_range, example_unit, exact_number, parse_angle, parse_quantity, unit_factor
 
 FORMAT_VERSION = 1
 MAX_LEGS = 31
@@ -53,7 +53,7 @@ class _Reader:
             self.fail(field, f"must be positive, got {value!r}", f"write a {dimension} greater than zero")
         if positive and q < MIN_MAGNITUDE:
             self.fail(field, f"{value!r} is too small to be a positive {dimension} (below 1e-15 in SI units)",
-                      f"write a {dimension} of at least 1e-15 {_unit_hint(dimension)}")
+                      f"write a {dimension} of at least 1e-15 {example_unit(dimension)}")
         if nonnegative and q < 0:
             self.fail(field, f"must not be negative, got {value!r}", f"write a {dimension} of zero or more")
         return q
@@ -193,10 +193,6 @@ def load_robot(path: str | Path) -> Robot:
         rd.fail("legs", f"legs have different joint counts {sorted(dofs)}", "all legs of one robot must have the same number of joints")
     used = tuple(m for k, m in models.items() if any(leg.model is m for leg in legs))
     return Robot(name, str(path), gravity, friction, body, used, tuple(legs))
-
-
-def _unit_hint(dimension: str) -> str:
-    return {"mass": "kg", "length": "m", "torque": "N*m", "inertia": "kg*m^2", "acceleration": "m/s^2"}.get(dimension, "(SI)")
 
 
 def read_text_file(path: Path, what: str) -> str:

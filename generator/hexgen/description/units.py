@@ -186,6 +186,11 @@ def parse_angle(value) -> Angle:
     return Angle.from_degrees(number) if unit == "deg" else Angle.from_radians(float(number))
 
 
+def example_unit(dimension: str) -> str:
+    """The SI unit of a dimension, as written in messages."""
+    return _example(dimension)
+
+
 def _example(dimension: str) -> str:
     return {"length": "m", "mass": "kg", "inertia": "kg*m^2", "angle": "deg", "torque": "N*m",
             "force": "N", "acceleration": "m/s^2", "angular_velocity": "rad/s", "time": "s", "frequency": "Hz"}.get(dimension, "1")
