@@ -47,6 +47,9 @@ typedef double hx_real;
 #define HX_REAL_EPSILON 2.220446049250313e-16
 #define hx_sqrt sqrt
 #define hx_fabs fabs
+#define hx_atan2 atan2
+#define hx_sin sin
+#define hx_cos cos
 
 /* Sizes of the force-distribution problem: at most HX_FDP_MAX_SIDES friction facets per foot. */
 #define HX_FDP_MAX_SIDES 8
@@ -181,13 +184,13 @@ int hx_robot_model(const hx_real q[HX_NUM_JOINTS], const hx_real qd[HX_NUM_JOINT
                    hx_leg_model_t out[HX_NUM_LEGS]);
 
 /*
- * Analytic inverse kinematics (Paul's method): joint angles q (rad, wrapped to (-pi, pi]) that put
- * the contact point at p (body frame, m). Branch: the foot on the outward side of the first joint's
- * axis, knee sign from the description's ik_knee (paper_leg: +1). Joint limits are not
- * checked here. A point on the boundary of the workspace (leg fully stretched) is reachable, also
- * when rounding puts it a few units in the last place outside.
- * Returns HX_OK, HX_ERR_NULL, HX_ERR_LEG_INDEX, HX_ERR_NONFINITE_INPUT, HX_ERR_UNREACHABLE, or
- * HX_ERR_UNSUPPORTED when the leg structure has no analytic solution (see docs/).
+ * Inverse kinematics: joint angles q (rad, wrapped to (-pi, pi]) that put the contact point at p
+ * (body frame, m). Joint limits are not checked here.
+ * Analytic (Paul's method). Branch: the foot on the outward side of the first joint's
+ * axis, knee sign from the description's ik_knee (paper_leg: +1). A point on the boundary
+ * of the workspace (leg fully stretched) is reachable, also when rounding puts it a few units in the
+ * last place outside.
+ * Returns HX_OK, HX_ERR_NULL, HX_ERR_LEG_INDEX, HX_ERR_NONFINITE_INPUT or HX_ERR_UNREACHABLE.
  */
 int hx_leg_ik(int leg, const hx_real p[3], hx_real q[HX_LEG_DOF]);
 

@@ -97,10 +97,21 @@ def test_ik_of_a_stretched_leg_is_the_boundary_not_out_of_reach(paper):
     assert status == HX_ERR_UNREACHABLE and not q.any()
 
 
-def test_ik_unsupported_structure(quadruped):
-    _, _, lib = quadruped
-    status, (q,) = lib.call("hx_leg_ik", 0, np.array([0.3, 0.1, -0.3]))
-    assert status == HX_ERR_UNSUPPORTED and not q.any()
+def test_numerical_ik_for_legs_without_a_closed_form(quadruped):
+    """The 4-joint leg has no analytic IK: the bounded damped Newton must hit every reachable point
+    (feet from FK at random angles within the limits), and say UNREACHABLE, outputs zeroed, beyond reach."""
+    robot, _, lib = quadruped
+    rng = np.random.default_rng(7)
+    worst = 0.0
+    for leg in range(lib.num_legs):
+        joints = robot.legs[leg].model.joints
+        for _ in range(200):
+            p = lib.leg_fk(leg, np.array([rng.uniform(j.lower.radians, j.upper.radians) for j in joints]))
+            q = lib.leg_ik(leg, p)                  # raises unless HX_OK
+            worst = max(worst, float(np.max(np.abs(lib.leg_fk(leg, q) - p))))
+        status, (q,) = lib.call("hx_leg_ik", leg, np.array([3.0, 0.0, -3.0]))
+        assert status == HX_ERR_UNREACHABLE and not q.any()
+    assert worst < 1e-12
 
 
 def test_status_strings(paper):

@@ -154,7 +154,10 @@ def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: li
     return {
         "versions": {"hexgen": __version__, "sympy": sympy.__version__, "casadi": casadi.__version__},
         "robot": {"name": robot.name, "source_name": source.name, "sha256": hashlib.sha256(source.read_bytes()).hexdigest(),
-                  "num_legs": robot.num_legs, "leg_dof": robot.leg_dof, "legs": legs, "ik_branches": branches},
+                  "num_legs": robot.num_legs, "leg_dof": robot.leg_dof, "legs": legs, "ik_branches": branches,
+                  "num_models": len(robot.leg_models)},
+        "ik_seeds": [[[c_literal(x, real) for x in seed] for seed in ik_seeds(leg)] for leg in robot.legs],
+        "ik_reach": [c_literal(leg_reach(leg), real) for leg in robot.legs],
         "models": models,
         "kernel_kinds": KERNEL_ORDER,
         "bounded": _bounded_kinds(kernels),
@@ -169,6 +172,26 @@ def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: li
         "real": real,
         "real_epsilon": {"double": "2.220446049250313e-16", "float": "1.1920929e-07f"}[real],
     }
+
+
+IK_SEEDS = 8
+
+
+def ik_seeds(leg) -> list[list[float]]:
+    """Starting postures of the numerical IK: the standing posture, then fixed points spread over the
+    joint ranges (a Kronecker sequence: deterministic, no two alike)."""
+    joints = leg.model.joints
+    seeds = [[j.stand.radians for j in joints]]
+    for s in range(1, IK_SEEDS):
+        seeds.append([j.lower.radians + ((s * math.sqrt(2 + 3 * i)) % 1.0) * (j.upper.radians - j.lower.radians)
+                      for i, j in enumerate(joints)])
+    return seeds
+
+
+def leg_reach(leg) -> float:
+    """m: the sum of a leg's link lengths (the scale of its positions)."""
+    rows = list(leg.mdh_rows()) + [leg.model.contact]
+    return max(sum(abs(float(r.b)) + abs(float(r.d)) + abs(float(r.r)) for r in rows[1:]) + abs(float(rows[0].r)), 1e-3)
 
 
 def _wrapper_kernels(kernels: list[KernelSpec], kind: str, legs_only: bool = False) -> list[KernelSpec]:
