@@ -45,7 +45,8 @@ def _seconds(text: str) -> float:
 
 # The optional extras a command may need, by the module that is missing.
 EXTRAS = {"mujoco": "sim", "matplotlib": "sim", "PIL": "sim", "qpsolvers": "verify", "quadprog": "verify",
-          "daqp": "verify", "clarabel": "verify", "osqp": "verify", "pinocchio": "bench"}
+          "daqp": "verify", "clarabel": "verify", "osqp": "verify", "pinocchio": "verify", "yourdfpy": "urdf",
+          "lxml": "urdf"}
 
 
 def _progress(quiet: bool):
@@ -218,8 +219,11 @@ def cmd_info(args) -> int:
     robot = load_robot(args.config)
     print(f"{robot.name}: {robot.num_legs} legs x {robot.leg_dof} revolute joints, body {float(robot.body.mass)} kg, "
           f"mu = {float(robot.friction)}")
+    if robot.urdf is not None:
+        print(f"  imported from {robot.urdf.file} (root link {robot.urdf.base_link}, sha256 {robot.urdf.sha256[:12]}...)")
     for i, leg in enumerate(robot.legs):
-        print(f"  leg {i} {leg.name}: model {leg.model.name}, gait group {leg.gait_group}")
+        origin = f", URDF joints {', '.join(robot.urdf.leg(leg.name).joints)}" if robot.urdf is not None else ""
+        print(f"  leg {i} {leg.name}: model {leg.model.name}, gait group {leg.gait_group}{origin}")
     for m in robot.leg_models:
         why = supports_analytic_ik(m)
         print(f"  model {m.name}: joints {', '.join(j.name for j in m.joints)}; analytic IK: {'yes' if why is None else 'no (' + why + ')'}")
@@ -232,7 +236,7 @@ def main(argv=None) -> int:
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("generate", help="derive the model and write the C sources")
-    p.add_argument("config", help="robot description (TOML)")
+    p.add_argument("config", help="robot description (TOML, or a URDF imported on the fly)")
     p.add_argument("-o", "--output", required=True, help="output folder (created or replaced as a whole)")
     p.add_argument("--precision", choices=("double", "float"), default="double",
                    help="type of hx_real: float for single-precision FPUs (default: double)")
@@ -248,7 +252,7 @@ def main(argv=None) -> int:
     p.set_defaults(func=cmd_build)
 
     p = sub.add_parser("verify", help="generate, build and check the C against independent references")
-    p.add_argument("config", help="robot description (TOML)")
+    p.add_argument("config", help="robot description (TOML, or a URDF imported on the fly)")
     p.add_argument("--generated", help="verify this already generated folder instead of regenerating")
     p.add_argument("--library", help="with --generated: load this built libhexgen.so instead of building one "
                                      "(e.g. a sanitizer build)")
@@ -291,6 +295,9 @@ def main(argv=None) -> int:
     p.add_argument("--seconds", type=_positive_int, default=20, help="fuzz (and report's fuzz run): duration (default 20 s)")
     p.add_argument("-q", "--quiet", action="store_true")
     p.set_defaults(func=cmd_firmware)
+
+    from .cli_import import register
+    register(sub, write_file_atomically)
 
     p = sub.add_parser("info", help="validate a description and summarise it")
     p.add_argument("config")

@@ -12,75 +12,15 @@ comparison; checks by finite differences need double and are skipped.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
 from typing import Callable
 
 import numpy as np
 
 from ..description.model import Robot
 from ..runtime import HexgenLibrary
-from . import fdp_checks, mujoco_reference
+from . import fdp_checks, mujoco_reference, urdf_checks
 from .reference import LegReference, RobotReference
-
-ROUND_OFF = 1e-9
-FINITE_DIFF = 1e-6
-FLOAT_BUDGET = 1e-4
-
-
-@dataclass
-class CheckResult:
-    check: str
-    reference: str
-    samples: int
-    max_abs: float
-    max_rel: float
-    tolerance: float
-    skipped: str = ""
-
-    @property
-    def passed(self) -> bool:
-        return not self.skipped and self.max_rel <= self.tolerance
-
-    def as_dict(self) -> dict:
-        d = asdict(self)
-        d["passed"] = self.passed
-        return d
-
-
-class _Accumulator:
-    def __init__(self, check, reference, tolerance, floor=1e-12):
-        self.r = CheckResult(check, reference, 0, 0.0, 0.0, tolerance)
-        self.floor = floor
-
-    def add(self, got, want):
-        got, want = np.atleast_1d(np.asarray(got, float)), np.atleast_1d(np.asarray(want, float))
-        err = float(np.max(np.abs(got - want))) if got.size else 0.0
-        if not np.all(np.isfinite(got)):
-            err = float("inf")
-        scale = max(float(np.max(np.abs(want))) if want.size else 0.0, self.floor)
-        self.r.samples += 1
-        self.r.max_abs = max(self.r.max_abs, err)
-        self.r.max_rel = max(self.r.max_rel, err / scale)
-
-
-class _State:
-    """Seeded random leg states: q within the joint limits, moderate rates, loads and gravity directions."""
-
-    def __init__(self, robot: Robot, seed: int):
-        self.rng = np.random.default_rng(seed)
-        self.robot = robot
-
-    def leg(self, leg):
-        joints = leg.model.joints
-        q = np.array([self.rng.uniform(j.lower.radians, j.upper.radians) for j in joints])
-        n = len(joints)
-        qd = self.rng.normal(0, 2.0, n)
-        qdd = self.rng.normal(0, 5.0, n)
-        g = self.rng.normal(size=3)
-        g *= float(self.robot.gravity) / np.linalg.norm(g)
-        f = self.rng.normal(0, 20.0, 3)
-        return q, qd, qdd, g, f
-
+from .results import FINITE_DIFF, FLOAT_BUDGET, ROUND_OFF, Accumulator as _Accumulator, CheckResult, State as _State, robot_state as _robot_state
 
 def verify(robot: Robot, lib: HexgenLibrary, samples: int = 100, seed: int = 0, use_mujoco: bool = True,
            progress: Callable[[str], None] = lambda m: None) -> list[CheckResult]:
@@ -104,6 +44,10 @@ def verify(robot: Robot, lib: HexgenLibrary, samples: int = 100, seed: int = 0, 
         why = "MuJoCo not installed (pip install mujoco)" if use_mujoco else "disabled (--no-mujoco)"
         results += [CheckResult(name, "MuJoCo", 0, 0.0, 0.0, ROUND_OFF, skipped=why)
                     for name in ("mass_matrix", "bias", "fk", "jacobian", "robot_inverse_dynamics")]
+    if robot.urdf is not None:
+        progress("checking against Pinocchio on the original URDF")
+        results += urdf_checks.against_pinocchio(robot, lib, samples, seed + 4,
+                                                 max(_gravity_torque_scale(leg) for leg in robot.legs))
     if single:
         results = [_as_float_budget(r) for r in results]
     return results
@@ -147,15 +91,6 @@ def _against_numpy(robot, lib, samples, seed):
         got = np.concatenate(lib.robot_inverse_dynamics(Q, QD, QDD, F, g, w, dw, a))
         rob.add(got, np.concatenate(rr.inverse_dynamics(Q, QD, QDD, F, g, w, dw, a)))
     return [a.r for a in acc.values()] + [rob.r]
-
-
-def _robot_state(robot, st):
-    legs = [st.leg(leg) for leg in robot.legs]
-    Q, QD, QDD = (np.concatenate([s[k] for s in legs]) for k in range(3))
-    F = np.concatenate([s[4] for s in legs])
-    g = legs[0][3]
-    w, dw, a = st.rng.normal(0, 1.0, 3), st.rng.normal(0, 3.0, 3), st.rng.normal(0, 3.0, 3)
-    return Q, QD, QDD, F, g, w, dw, a
 
 
 def _identities(robot, lib, samples, seed):

@@ -15,6 +15,7 @@ import numpy as np
 
 from .errors import DescriptionError
 from .model import Body, Joint, Leg, LegModel, Link, MdhRow, Mount, Robot
+from .urdf_source import read_urdf_table
 from .units import MIN_MAGNITUDE, Angle, UnitError, check_range, example_unit, exact_number, parse_angle, parse_quantity, unit_factor
 
 FORMAT_VERSION = 1
@@ -137,16 +138,24 @@ class _Reader:
 
 
 def load_robot(path: str | Path) -> Robot:
-    """Load and validate a robot description. Raises DescriptionError on any problem."""
+    """Load and validate a robot description (TOML, or a URDF imported on the fly). Raises
+    DescriptionError on any problem."""
     path = Path(path)
+    if path.suffix.lower() == ".urdf":
+        from .urdf_import import import_urdf
+        return load_robot_text(import_urdf(path).text, path)
+    return load_robot_text(read_text_file(path, "a TOML robot description"), path)
+
+
+def load_robot_text(text: str, path: Path) -> Robot:
+    """Validate description text; ``path`` names it in errors and anchors relative paths in it."""
     rd = _Reader(path)
-    text = read_text_file(path, "a TOML robot description")
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise DescriptionError(path, "(syntax)", f"not valid TOML: {e}", "fix the TOML syntax at the position given") from None
 
-    top = rd.table(data, "", ("format", "robot", "body", "contact", "leg_models", "legs"))
+    top = rd.table(data, "", ("format", "robot", "body", "contact", "leg_models", "legs"), ("urdf",))
     if type(top["format"]) is not int or top["format"] != FORMAT_VERSION:   # true == 1 in Python: not a format
         rd.fail("format", f"unsupported format {top['format']!r}", f"write format = {FORMAT_VERSION}")
     robot_t = rd.table(top["robot"], "robot", ("name", "gravity"))
@@ -192,7 +201,8 @@ def load_robot(path: str | Path) -> Robot:
     if len(dofs) != 1:
         rd.fail("legs", f"legs have different joint counts {sorted(dofs)}", "all legs of one robot must have the same number of joints")
     used = tuple(m for k, m in models.items() if any(leg.model is m for leg in legs))
-    return Robot(name, str(path), gravity, friction, body, used, tuple(legs))
+    urdf = read_urdf_table(rd, top["urdf"], legs) if "urdf" in top else None
+    return Robot(name, str(path), gravity, friction, body, used, tuple(legs), urdf)
 
 
 def read_text_file(path: Path, what: str) -> str:
@@ -267,10 +277,10 @@ def _leg_model(rd: _Reader, key: str, value) -> LegModel:
                     if k in jt:
                         rd.fail(f"{f}.{k}", "the first joint's gamma, b, alpha and d are the leg's mount",
                                 "remove it here and set it in each [[legs]] entry's mount")
-            jt = rd.table(jt, f, common_req)
+            jt = rd.table(jt, f, common_req, ("velocity_max",))
             g = b = a = d = None
         else:
-            jt = rd.table(jt, f, common_req + mdh)
+            jt = rd.table(jt, f, common_req + mdh, ("velocity_max",))
             g, a = rd.angle(jt["gamma"], f"{f}.gamma"), rd.angle(jt["alpha"], f"{f}.alpha")
             b, d = rd.quantity(jt["b"], f"{f}.b", "length"), rd.quantity(jt["d"], f"{f}.d", "length")
         jname = rd.string(jt["name"], f"{f}.name")
@@ -288,7 +298,8 @@ def _leg_model(rd: _Reader, key: str, value) -> LegModel:
                     rd.inertia(lt["inertia"], f"{f}.link.inertia"))
         joints.append(Joint(jname, g, b, a, d, rd.angle(jt["theta_offset"], f"{f}.theta_offset"), rd.quantity(jt["r"], f"{f}.r", "length"),
                             lower, upper, rd.quantity(jt["torque_max"], f"{f}.torque_max", "torque", positive=True),
-                            rd.quantity(jt["motor_inertia"], f"{f}.motor_inertia", "inertia", nonnegative=True), stand, link))
+                            rd.quantity(jt["motor_inertia"], f"{f}.motor_inertia", "inertia", nonnegative=True), stand, link,
+                            rd.quantity(jt["velocity_max"], f"{f}.velocity_max", "angular_velocity", positive=True) if "velocity_max" in jt else None))
     ct = rd.table(t["contact"], f"{field}.contact", ("gamma", "b", "alpha", "d", "theta", "r"))
     cf = f"{field}.contact"
     contact = MdhRow(rd.angle(ct["gamma"], f"{cf}.gamma"), rd.quantity(ct["b"], f"{cf}.b", "length"), rd.angle(ct["alpha"], f"{cf}.alpha"),

@@ -64,6 +64,7 @@ class Joint:
     motor_inertia: Fraction
     stand: Angle
     link: Link
+    velocity_max: Fraction | None = None   # rad/s, where the description gives one (URDF <limit velocity>)
 
 
 @dataclass(frozen=True)
@@ -118,6 +119,31 @@ class Body:
 
 
 @dataclass(frozen=True)
+class UrdfLeg:
+    """How one leg maps back to the URDF: its joints by name (in leg order) and the foot point
+    (``foot_offset``, m, in the frame of ``foot_link``)."""
+    joints: tuple[str, ...]
+    foot_link: str
+    foot_offset: Vector3
+
+
+@dataclass(frozen=True)
+class UrdfSource:
+    """The URDF a description was imported from: ``file`` (resolved path), its sha256 at import,
+    the root link, the body origin (platform CoG) in the root link's frame (m), frozen joints (rad)
+    and each leg's mapping (by leg name)."""
+    file: str
+    sha256: str
+    base_link: str
+    body_origin: Vector3
+    frozen: tuple[tuple[str, float], ...]
+    legs: tuple[tuple[str, UrdfLeg], ...]
+
+    def leg(self, name: str) -> UrdfLeg:
+        return dict(self.legs)[name]
+
+
+@dataclass(frozen=True)
 class Robot:
     """A validated robot description. ``source`` is the file it came from; ``gravity`` in m/s^2 (>0)."""
     name: str
@@ -127,6 +153,7 @@ class Robot:
     body: Body
     leg_models: tuple[LegModel, ...]
     legs: tuple[Leg, ...]
+    urdf: UrdfSource | None = None
 
     @property
     def leg_dof(self) -> int:

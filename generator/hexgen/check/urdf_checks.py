@@ -1,0 +1,74 @@
+"""`hexgen verify` rows for an imported robot: the generated C against Pinocchio on the original URDF.
+
+Every leg function at random states (all legs at once, q within the joint limits), the IK round trip
+through Pinocchio's own forward kinematics, the platform's inertia as Pinocchio lumps it, and the
+full-robot inverse dynamics with foot forces on a moving platform. Tolerance ROUND_OFF (1e-9)
+relative to the size of each result (for the bias: of its gravity terms).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..description.model import Robot
+from . import pinocchio_reference
+from .results import ROUND_OFF, Accumulator, CheckResult, State, robot_state
+
+REFERENCE = "Pinocchio (original URDF)"
+LEG_CHECKS = ("fk", "jacobian", "jdot_qd", "mass_matrix", "kinetic_energy", "bias", "inverse_dynamics", "forward_dynamics")
+ROWS = LEG_CHECKS + ("ik", "platform_inertia", "robot_inverse_dynamics")
+
+
+def skipped_rows(why: str) -> list[CheckResult]:
+    return [CheckResult(name, REFERENCE, 0, 0.0, 0.0, ROUND_OFF, skipped=why) for name in ROWS]
+
+
+def against_pinocchio(robot: Robot, lib, samples: int, seed: int, bias_floor: float) -> list[CheckResult]:
+    if robot.urdf is None:
+        return []
+    if not pinocchio_reference.available():
+        return skipped_rows("Pinocchio not installed (pip install 'hexgen[verify]')")
+    problem = pinocchio_reference.source_problem(robot)
+    if problem:
+        return [CheckResult("urdf_source", REFERENCE, 1, float("inf"), float("inf"), ROUND_OFF, skipped="")] + skipped_rows(problem) \
+            if "changed" in problem else skipped_rows(problem)
+    ref = pinocchio_reference.PinocchioRobot(robot)
+    st = State(robot, seed)
+    acc = {name: Accumulator(name, REFERENCE, ROUND_OFF) for name in ROWS}
+    acc["bias"].floor = bias_floor
+    n = robot.leg_dof
+    for _ in range(samples):
+        legs = [st.leg(leg) for leg in robot.legs]
+        Q, QD, QDD = (np.concatenate([s[k] for s in legs]) for k in range(3))
+        F, g = np.concatenate([s[4] for s in legs]), legs[0][3]
+        for j, want in enumerate(ref.legs(Q, QD, QDD, g, F)):
+            q, qd, qdd, f = Q[j * n:(j + 1) * n], QD[j * n:(j + 1) * n], QDD[j * n:(j + 1) * n], F[3 * j:3 * j + 3]
+            acc["fk"].add(lib.leg_fk(j, q), want["fk"])
+            acc["jacobian"].add(lib.leg_jacobian(j, q), want["jacobian"])
+            acc["jdot_qd"].add(lib.leg_jdot_qd(j, q, qd), want["jdot_qd"])
+            acc["mass_matrix"].add(lib.leg_mass_matrix(j, q), want["mass_matrix"])
+            acc["kinetic_energy"].add(lib.leg_kinetic_energy(j, q, qd), want["kinetic_energy"])
+            acc["bias"].add(lib.leg_bias(j, q, qd, g), want["bias"])
+            acc["inverse_dynamics"].add(lib.leg_inverse_dynamics(j, q, qd, qdd, g, f), want["inverse_dynamics"])
+            tau, qdd_pin = want["forward_dynamics"]
+            acc["forward_dynamics"].add(lib.leg_forward_dynamics(j, q, qd, tau, g, f), qdd_pin)
+        _ik_round_trip(robot, lib, ref, Q, acc["ik"])
+        Q, QD, QDD, F, g, w, dw, a = robot_state(robot, st)
+        tau, wrench = ref.robot_inverse_dynamics(Q, QD, QDD, F, g, w, dw, a, body_velocity=st.rng.normal(size=3))
+        acc["robot_inverse_dynamics"].add(np.concatenate(lib.robot_inverse_dynamics(Q, QD, QDD, F, g, w, dw, a)),
+                                          np.concatenate([tau, wrench]))
+    body = robot.body
+    acc["platform_inertia"].add([float(body.mass)] + [float(v) for row in body.inertia for v in row],
+                                [ref.body_mass] + list(ref.body_inertia.ravel()))
+    return [a.r for a in acc.values()]
+
+
+def _ik_round_trip(robot, lib, ref, Q, acc):
+    """FK_pinocchio(IK_hexgen(p)) = p for feet p that Pinocchio puts at random joint angles."""
+    n = robot.leg_dof
+    targets = ref.foot_positions(Q)
+    solved = Q.copy()
+    for j, p in enumerate(targets):
+        solved[j * n:(j + 1) * n] = lib.leg_ik(j, p)
+    for p, back in zip(targets, ref.foot_positions(solved)):
+        acc.add(back, p)

@@ -1,0 +1,240 @@
+"""URDF import (issue 13): real robots from example-robot-data, verified against Pinocchio reading the
+original file; the round trip with hexgen's own export; bad URDFs get one-line errors and no output."""
+
+from __future__ import annotations
+
+import importlib.metadata
+import re
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hexgen.build.model import build_model
+from hexgen.check.reference import LegReference
+from hexgen.check.verify import format_table, verify
+from hexgen.cli import main
+from hexgen.description import DescriptionError, load_robot
+from hexgen.description.urdf_import import import_urdf
+
+from conftest import PAPER, QUADRUPED
+
+# Every legged robot of example-robot-data whose legs are serial revolute chains (the others have arms,
+# heads or a branching torso: they import with --legs, see test_limbs_that_are_not_legs).
+REAL_ROBOTS = {
+    "a1": "a1_description/urdf/a1.urdf",
+    "anymal_b": "anymal_b_simple_description/robots/anymal.urdf",
+    "anymal_c": "anymal_c_simple_description/urdf/anymal.urdf",
+    "b1": "b1_description/urdf/b1.urdf",
+    "bolt": "bolt_description/robots/bolt.urdf",
+    "go1": "go1_description/urdf/go1.urdf",
+    "go2": "go2_description/urdf/go2.urdf",
+    "hyq": "hyq_description/robots/hyq_no_sensors.urdf",
+    "laikago": "laikago_description/urdf/laikago.urdf",
+    "quadruped": "quadruped_description/urdf/quadruped.urdf",
+    "solo8": "solo_description/robots/solo.urdf",
+    "solo12": "solo_description/robots/solo12.urdf",
+}
+
+
+def robots_folder() -> Path:
+    """The URDFs of the installed example-robot-data package (test data from the package index)."""
+    return Path(importlib.metadata.distribution("example-robot-data").locate_file("cmeel.prefix/share/example-robot-data/robots"))
+
+
+def _import(urdf: Path, out: Path, *extra: str) -> int:
+    return main(["import", str(urdf), "-o", str(out), "-q", *extra])
+
+
+def _pinocchio_rows(results):
+    return [r for r in results if r.reference.startswith("Pinocchio")]
+
+
+@pytest.mark.parametrize("name", sorted(REAL_ROBOTS))
+def test_real_robot_imports_generates_and_matches_pinocchio(name, tmp_path):
+    urdf = robots_folder() / REAL_ROBOTS[name]
+    toml = tmp_path / f"{name}.toml"
+    t0 = time.perf_counter()
+    assert _import(urdf, toml) == 0
+    robot = load_robot(toml)
+    assert robot.urdf is not None and Path(robot.urdf.file) == urdf.resolve()
+    _, lib = build_model(robot, tmp_path / "gen")
+    results = verify(robot, lib, samples=10, seed=3)
+    table = format_table(results)
+    pin_rows = _pinocchio_rows(results)
+    assert {r.check for r in pin_rows} >= {"fk", "jacobian", "jdot_qd", "mass_matrix", "bias", "inverse_dynamics",
+                                          "forward_dynamics", "ik", "robot_inverse_dynamics", "platform_inertia"}, table
+    assert all(r.passed for r in pin_rows), table          # none skipped: passed means compared
+    assert all(r.passed or r.skipped for r in results), table
+    print(f"{name}: import + generate + build + verify {time.perf_counter() - t0:.1f} s")
+
+
+def test_imported_q_is_the_urdf_q(tmp_path):
+    """Same zero, same sign: the foot of A1's front-right leg moves as Pinocchio says for +0.1 rad on
+    each joint, by joint name (the verify rows check this too; this one reads plainly)."""
+    import pinocchio as pin
+    urdf = robots_folder() / REAL_ROBOTS["a1"]
+    toml = tmp_path / "a1.toml"
+    assert _import(urdf, toml) == 0
+    robot = load_robot(toml)
+    _, lib = build_model(robot, tmp_path / "gen")
+    model = pin.buildModelFromUrdf(str(urdf))
+    data = model.createData()
+    leg = [leg.name for leg in robot.legs].index("FR")
+    c = np.array([float(v) for v in robot.urdf.body_origin])
+    for q in ([0.0, 0.0, -1.0], [0.1, 0.1, -1.4], [-0.1, 0.5, -2.0]):
+        full = pin.neutral(model)
+        for name, value in zip(("FR_hip_joint", "FR_thigh_joint", "FR_calf_joint"), q):
+            full[model.idx_qs[model.getJointId(name)]] = value
+        pin.framesForwardKinematics(model, data, full)
+        want = data.oMf[model.getFrameId("FR_foot")].translation - c
+        assert np.allclose(lib.leg_fk(leg, q), want, atol=1e-12)
+
+
+def test_round_trip_with_hexgen_export(tmp_path):
+    """export --format urdf, then import: the same dynamics as the original description, leg by leg
+    (legs matched by name), by the NumPy Newton-Euler of each description. URDF has no rotor inertia:
+    the import's M is the original's without the motor inertias on its diagonal."""
+    for config in (PAPER, QUADRUPED):
+        urdf = tmp_path / f"{config.stem}.urdf"
+        assert main(["export", str(config), "--format", "urdf", "-o", str(urdf)]) == 0
+        toml = tmp_path / f"{config.stem}.toml"
+        assert _import(urdf, toml) == 0
+        original, imported = load_robot(config), load_robot(toml)
+        assert abs(float(original.body.mass) - float(imported.body.mass)) < 1e-12
+        by_name = {leg.name: leg for leg in imported.legs}
+        rng = np.random.default_rng(0)
+        for leg in original.legs:
+            a, b = LegReference(leg), LegReference(by_name[leg.name])
+            for _ in range(20):
+                q = np.array([rng.uniform(j.lower.radians, j.upper.radians) for j in leg.model.joints])
+                qd, g = rng.normal(size=leg.model.dof), np.array([0.3, -0.2, -9.81])
+                assert np.allclose(a.fk(q), b.fk(q), atol=1e-12)
+                motors = np.diag([float(j.motor_inertia) for j in leg.model.joints])
+                assert np.allclose(a.mass_matrix(q) - motors, b.mass_matrix(q), atol=1e-12)
+                assert np.allclose(a.bias(q, qd, g), b.bias(q, qd, g), atol=1e-11)
+
+
+def test_a_wrong_import_is_caught_by_pinocchio(tmp_path):
+    """The Pinocchio rows can fail: 1 % more mass on one link of the imported description."""
+    toml = tmp_path / "solo12.toml"
+    assert _import(robots_folder() / REAL_ROBOTS["solo12"], toml) == 0
+    text = toml.read_text()
+    m = re.search(r'mass = "([0-9.e-]+) kg"', text[text.index("[leg_models."):])
+    start = text.index("[leg_models.") + m.start()
+    text = text[:start] + f'mass = "{float(m.group(1)) * 1.01!r} kg"' + text[start + len(m.group(0)):]
+    toml.write_text(text)
+    robot = load_robot(toml)
+    _, lib = build_model(robot, tmp_path / "gen")
+    failed = {r.check for r in _pinocchio_rows(verify(robot, lib, samples=5, seed=1)) if not r.passed}
+    assert {"mass_matrix", "bias", "inverse_dynamics"} <= failed
+
+
+def test_changed_urdf_is_reported(tmp_path):
+    urdf = tmp_path / "q4.urdf"
+    assert main(["export", str(QUADRUPED), "--format", "urdf", "-o", str(urdf)]) == 0
+    toml = tmp_path / "q4.toml"
+    assert _import(urdf, toml) == 0
+    urdf.write_text(urdf.read_text().replace("<robot", "<!-- edited -->\n<robot", 1))
+    robot = load_robot(toml)
+    _, lib = build_model(robot, tmp_path / "gen")
+    rows = _pinocchio_rows(verify(robot, lib, samples=2, seed=1, use_mujoco=False))
+    assert any(r.check == "urdf_source" and not r.passed and not r.skipped for r in rows)
+    assert all("changed since it was imported" in r.skipped for r in rows if r.skipped)
+
+
+def test_generate_and_info_take_a_urdf_directly(tmp_path, capsys):
+    urdf = robots_folder() / REAL_ROBOTS["solo12"]
+    assert main(["info", str(urdf)]) == 0
+    assert "imported from" in capsys.readouterr().out
+    assert main(["generate", str(urdf), "-o", str(tmp_path / "gen"), "-q"]) == 0
+    assert (tmp_path / "gen" / "hexgen.c").is_file()
+
+
+def test_limbs_that_are_not_legs(tmp_path, capsys):
+    """An arm on the trunk is named in the error; --legs keeps the legs and holds the arm at 0."""
+    urdf = robots_folder() / "b1_description/urdf/b1-z1.urdf"
+    out = tmp_path / "b1z1.toml"
+    assert _import(urdf, out) == 2
+    err = capsys.readouterr().err
+    assert "joint[joint1]" in err and "--legs" in err and not out.exists()
+    assert _import(urdf, out, "--legs", "FR,FL,RR,RL") == 0
+    robot = load_robot(out)
+    assert [leg.name for leg in robot.legs] == ["FR", "FL", "RR", "RL"]
+    assert len(robot.urdf.frozen) >= 6
+    _, lib = build_model(robot, tmp_path / "gen")
+    rows = _pinocchio_rows(verify(robot, lib, samples=3, seed=2, use_mujoco=False))
+    assert all(r.passed for r in rows), format_table(rows)
+
+
+def test_foot_offset_override(tmp_path):
+    urdf = robots_folder() / REAL_ROBOTS["solo12"]
+    a, b = tmp_path / "a.toml", tmp_path / "b.toml"
+    assert _import(urdf, a) == 0 and _import(urdf, b, "--foot-offset", "0,0,-0.0175") == 0
+    ra, rb = load_robot(a), load_robot(b)
+    q = np.zeros(3)
+    fa, fb = LegReference(ra.legs[0]).fk(q), LegReference(rb.legs[0]).fk(q)
+    assert np.allclose(fb - fa, [0, 0, -0.0175], atol=1e-12)   # the foot frame's axes are the body's at q = 0
+
+
+# --- bad input: one clear error naming the file and the element, nothing written ---------------------
+
+_GOOD = """<robot name="r">
+  <link name="base"><inertial><mass value="2"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial>
+    <visual><geometry><mesh filename="package://nowhere/base.dae"/></geometry></visual></link>
+  {legs}
+</robot>"""
+_LEG = """<joint name="L{i}_a" type="revolute"><parent link="base"/><child link="L{i}_1"/><origin xyz="{x} {y} 0"/>
+    <axis xyz="{axis}"/><limit lower="-1" upper="1" effort="5" velocity="3"/>{mimic}</joint>
+  <link name="L{i}_1"><inertial><mass value="{mass}"/><inertia ixx="{ixx}" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="L{i}_b" type="{second}"><parent link="L{i}_1"/><child link="L{i}_2"/><origin xyz="0.1 0 0"/><axis xyz="0 1 0"/>
+    <limit lower="-1" upper="1" effort="5" velocity="3"/></joint>
+  <link name="L{i}_2"><inertial><mass value="0.2"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><origin xyz="0.2 0 0"/><geometry><sphere radius="0.02"/></geometry></collision></link>"""
+
+
+def _urdf(**change) -> str:
+    legs = []
+    for i, (x, y) in enumerate([(0.2, 0.1), (0.2, -0.1), (-0.2, 0.1), (-0.2, -0.1)]):
+        values = dict(i=i, x=x, y=y, axis="1 0 0", mimic="", mass=0.5, ixx=0.01, second="revolute")
+        if i == 0:
+            values.update(change)
+        legs.append(_LEG.format(**values))
+    return _GOOD.format(legs="\n  ".join(legs))
+
+
+def test_a_made_up_urdf_with_meshes_imports(tmp_path):
+    """package:// meshes that exist nowhere: never read, never a failure; axes like 0 0 -1 work."""
+    urdf = tmp_path / "r.urdf"
+    urdf.write_text(_urdf(axis="0 0 -1"))
+    assert _import(urdf, tmp_path / "r.toml") == 0
+    robot = load_robot(tmp_path / "r.toml")
+    _, lib = build_model(robot, tmp_path / "gen")
+    assert all(r.passed for r in _pinocchio_rows(verify(robot, lib, samples=5, seed=1, use_mujoco=False)))
+
+
+@pytest.mark.parametrize("text, element, words", [
+    ("<robot name='r'><link name='a'>", "(xml)", "not well-formed"),
+    ("<notarobot/>", "(xml)", "<robot>"),
+    (_urdf(mass=0), "link[L0_1]/inertial", "no mass"),
+    (_urdf(mass=-1), "link[L0_1]/inertial/mass", "negative mass"),
+    (_urdf(ixx=0.5), "link[L0_1]/inertial/inertia", "triangle inequality"),
+    (_urdf(ixx=-0.01), "link[L0_1]/inertial/inertia", "not positive"),
+    (_urdf(mimic='<mimic joint="L1_a"/>'), "joint[L0_a]/mimic", "not supported yet"),
+    (_urdf(second="prismatic"), "joint[L0_b]", "prismatic"),
+    (_urdf(second="fixed"), "joint[L0_a]", "1 joints, the others 2"),
+    (_urdf().replace('<child link="L0_2"/>', '<child link="L1_2"/>'), "joint[L1_b]", "closed kinematic loop"),
+    (_urdf().replace('<parent link="L0_1"/>', '<parent link="nowhere"/>'), "joint[L0_b]", "not defined"),
+])
+def test_bad_urdf_gets_one_line_error_and_no_output(tmp_path, capsys, text, element, words):
+    urdf = tmp_path / "bad.urdf"
+    urdf.write_text(text)
+    out = tmp_path / "out.toml"
+    assert _import(urdf, out) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and str(urdf) in err and f"'{element}'" in err and words in err, err
+    assert "fix:" in err
+    assert not out.exists() and list(tmp_path.iterdir()) == [urdf]
+    with pytest.raises(DescriptionError):
+        import_urdf(urdf)
