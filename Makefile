@@ -6,7 +6,9 @@ PY := $(VENV)/bin/python
 CONFIG ?= configs/hexapod_paper.toml
 DEMO_DIR := build/demo
 
-.PHONY: demo test venv deps-demo deps-test deps-firmware deps-simulate deps-bench regenerate verify simulate bench firmware-test \
+ROBOTS_DIR = $(shell $(PY) -c "import importlib.metadata as m; print(m.distribution('example-robot-data').locate_file('cmeel.prefix/share/example-robot-data/robots'))" 2>/dev/null)
+
+.PHONY: import-examples demo test venv deps-demo deps-test deps-firmware deps-simulate deps-bench regenerate verify simulate bench firmware-test \
         firmware-report fuzz clean test-steps demo-steps
 
 # System packages: tools/system_deps.py is the one list (installs the missing ones with apt-get on Debian).
@@ -59,6 +61,14 @@ regenerate: $(PY)
 
 verify: $(PY)
 	$(VENV)/bin/hexgen verify $(CONFIG)
+
+# Two real robots from example-robot-data, imported and verified against Pinocchio on the original URDF.
+import-examples: deps-test $(PY)
+	@mkdir -p build/robots
+	$(VENV)/bin/hexgen import "$(ROBOTS_DIR)/a1_description/urdf/a1.urdf" -o build/robots/a1.toml
+	$(VENV)/bin/hexgen import "$(ROBOTS_DIR)/solo_description/robots/solo12.urdf" -o build/robots/solo12.toml
+	$(VENV)/bin/hexgen verify build/robots/a1.toml -q
+	$(VENV)/bin/hexgen verify build/robots/solo12.toml -q
 
 bench: deps-bench $(PY)
 	$(PY) -m pip install --quiet -c constraints.txt -e '.[bench]'

@@ -29,9 +29,10 @@ def against_pinocchio(robot: Robot, lib, samples: int, seed: int, bias_floor: fl
     if not pinocchio_reference.available():
         return skipped_rows("Pinocchio not installed (pip install 'hexgen[verify]')")
     problem = pinocchio_reference.source_problem(robot)
+    if problem and "changed" in problem:   # the description no longer describes that file: a failure, not a skip
+        return [CheckResult("urdf_source", REFERENCE, 1, float("inf"), float("inf"), ROUND_OFF)] + skipped_rows(problem)
     if problem:
-        return [CheckResult("urdf_source", REFERENCE, 1, float("inf"), float("inf"), ROUND_OFF, skipped="")] + skipped_rows(problem) \
-            if "changed" in problem else skipped_rows(problem)
+        return skipped_rows(problem)
     ref = pinocchio_reference.PinocchioRobot(robot)
     st = State(robot, seed)
     acc = {name: Accumulator(name, REFERENCE, ROUND_OFF) for name in ROWS}

@@ -106,7 +106,7 @@ def _identities(robot, lib, samples, seed):
         "jac_fd": _Accumulator("jacobian", "finite differences of FK", FINITE_DIFF),
         "jdot_fd": _Accumulator("jdot_qd", "finite differences of J qd", FINITE_DIFF),
         "christoffel": _Accumulator("bias", "Christoffel C qd from dM/dq (FD)", FINITE_DIFF),
-        # normalised by |qd^T Mdot qd| below, so the floor of 1 makes this an absolute check of a ratio
+        # normalised by the size of its terms below, so the floor of 1 makes this an absolute check of a ratio
         "power": _Accumulator("bias", "qd^T (Mdot - 2C) qd = 0 (FD)", FINITE_DIFF, floor=1.0),
     }
     zero3 = np.zeros(3)
@@ -140,7 +140,9 @@ def _identities(robot, lib, samples, seed):
             acc["christoffel"].add(coriolis, C @ qd)
             Mdot = sum(dM[k] * qd[k] for k in range(n))
             power = qd @ Mdot @ qd - 2 * qd @ coriolis
-            acc["power"].add(power / max(abs(qd @ Mdot @ qd), 1e-12), 0.0)
+            # relative to the size of its terms (|qd^T Mdot qd| itself can cancel to ~0 at some states)
+            terms = np.abs(qd) @ np.abs(Mdot) @ np.abs(qd) + 2 * np.abs(qd) @ np.abs(coriolis)
+            acc["power"].add(power / max(terms, 1e-300), 0.0)
     for _ in range(samples):
         Q, QD, QDD, F, g, _, _, _ = _robot_state(robot, st)
         tau, _w = lib.robot_inverse_dynamics(Q, QD, QDD, F, g, zero3, zero3, zero3)
