@@ -70,6 +70,29 @@ def test_real_robot_imports_generates_and_matches_pinocchio(name, tmp_path):
     print(f"{name}: import + generate + build + verify {time.perf_counter() - t0:.1f} s")
 
 
+def test_decompose_gives_the_rows_of_any_transform():
+    """Any rigid transform (and the parallel-axis cases) -> MDH parameters that the NumPy reference's own
+    MDH product turns back into it; d >= 0 when asked (mounts)."""
+    from fractions import Fraction
+    from hexgen.check.reference import mdh
+    from hexgen.description.model import MdhRow
+    from hexgen.description.units import Angle
+    from hexgen.description.urdf_mdh import decompose
+    from hexgen.description.urdf_read import rotation_about
+    rng = np.random.default_rng(5)
+    for i in range(400):
+        axis = rng.normal(size=3) if i % 4 else np.array([0, 0, rng.choice([-1.0, 1.0])])   # every 4th: parallel z
+        t = rotation_about(axis / np.linalg.norm(axis), rng.uniform(-np.pi, np.pi))
+        t[:3, 3] = rng.normal(0, 0.2, 3)
+        for along_z in ("b", "r"):
+            for nonnegative in (False, True):
+                r = decompose(t, along_z, nonnegative)
+                row = MdhRow(Angle.from_radians(r.gamma), Fraction(r.b), Angle.from_radians(r.alpha), Fraction(r.d),
+                             Angle.from_radians(r.theta), Fraction(r.r))
+                assert np.allclose(mdh(row), t, atol=1e-12)
+                assert r.d >= 0 or not nonnegative
+
+
 def test_imported_q_is_the_urdf_q(tmp_path):
     """Same zero, same sign: the foot of A1's front-right leg moves as Pinocchio says for +0.1 rad on
     each joint, by joint name (the verify rows check this too; this one reads plainly)."""

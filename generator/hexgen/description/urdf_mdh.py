@@ -186,22 +186,3 @@ def _rz(a):
 def _rx(a):
     c, s = math.cos(a), math.sin(a)
     return np.array([[1.0, 0, 0], [0, c, -s], [0, s, c]])
-
-
-def compose(row: Row) -> np.ndarray:
-    """The 4x4 transform of one row (the inverse of decompose; used to check it)."""
-    def tz(v):
-        t = np.eye(4)
-        t[2, 3] = v
-        return t
-
-    def tx(v):
-        t = np.eye(4)
-        t[0, 3] = v
-        return t
-
-    def rot(m):
-        t = np.eye(4)
-        t[:3, :3] = m
-        return t
-    return rot(_rz(row.gamma)) @ tz(row.b) @ rot(_rx(row.alpha)) @ tx(row.d) @ rot(_rz(row.theta)) @ tz(row.r)
