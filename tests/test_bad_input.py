@@ -4,6 +4,7 @@ flag and the fix, exit != 0, no traceback, nothing half-written; and nothing of 
 from __future__ import annotations
 
 import os
+import tempfile
 import time
 from pathlib import Path
 
@@ -236,3 +237,16 @@ def test_a_one_joint_leg_builds_warning_free_and_verifies(tmp_path):
     assert robot.leg_dof == 1
     results = verify(robot, lib, samples=5, seed=1)
     assert not [r for r in results if not r.passed and not r.skipped], format_table(results)
+
+
+def test_build_in_a_path_make_cannot_take(tmp_path):
+    """Blanks, ':', '#', '$' and '%' in the output path (make splits or interprets them): the build goes
+    through plain symlinks and the library lands where it was asked for."""
+    import numpy as np
+    from hexgen.build.model import build_model
+    folder = tmp_path / "My Robots #1: $x %y"
+    robot = load_robot(PAPER)
+    gen, lib = build_model(robot, folder)
+    assert any(folder.rglob("libhexgen.so"))
+    assert np.all(np.isfinite(lib.leg_fk(0, np.zeros(robot.leg_dof))))
+    assert not list(Path(tempfile.gettempdir()).glob("hexgen-make-*"))

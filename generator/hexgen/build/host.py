@@ -3,10 +3,16 @@
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import subprocess
+import tempfile
+from contextlib import contextmanager
 from importlib import resources
 from pathlib import Path
+
+# characters GNU make cannot take in a path (it splits words on blanks, and ':', '#', '$', '%', '=' mean things)
+_MAKE_UNSAFE = re.compile(r"[\s:#$%=;*?\[\]\\'\"]")
 
 
 class BuildError(RuntimeError):
@@ -30,12 +36,34 @@ def build_host(gen_dir: str | Path, out_dir: str | Path, cc: str | None = None, 
     make = shutil.which("make")
     if make is None:
         raise BuildError("GNU make is not installed; install it (e.g. apt-get install make)")
-    cmd = [make, "-s", "-C", str(runtime_dir()), f"GEN={gen}", f"OUT={out}", f"OPT={opt}",
-           f"CFLAGS_EXTRA={extra_cflags}", f"LDFLAGS_EXTRA={extra_ldflags}"]
-    env = dict(os.environ)
-    if cc:
-        cmd.append(f"CC={cc}")
-    proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    out.mkdir(parents=True, exist_ok=True)
+    with make_safe_paths(runtime_dir(), gen, out) as (rt, gen_m, out_m):
+        cmd = [make, "-s", "-C", str(rt), f"GEN={gen_m}", f"OUT={out_m}", f"OPT={opt}",
+               f"CFLAGS_EXTRA={extra_cflags}", f"LDFLAGS_EXTRA={extra_ldflags}"]
+        env = dict(os.environ)
+        if cc:
+            cmd.append(f"CC={cc}")
+        proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
     if proc.returncode != 0:
         raise BuildError(f"build failed ({' '.join(cmd)}):\n{proc.stdout}{proc.stderr}")
     return out / "libhexgen.so"
+
+
+@contextmanager
+def make_safe_paths(*paths: Path):
+    """The paths as make can take them: unchanged when they can be, else through symlinks in a
+    temporary folder whose own path is plain (a project in "My Robots/" builds like any other)."""
+    if not any(_MAKE_UNSAFE.search(str(p)) for p in paths):
+        yield paths
+        return
+    base = tempfile.gettempdir()
+    folder = Path(tempfile.mkdtemp(prefix="hexgen-make-", dir=None if not _MAKE_UNSAFE.search(base) else "/tmp"))
+    try:
+        links = []
+        for i, p in enumerate(paths):
+            link = folder / f"p{i}"
+            link.symlink_to(p, target_is_directory=True)
+            links.append(link)
+        yield tuple(links)
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
