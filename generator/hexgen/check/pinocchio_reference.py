@@ -34,12 +34,11 @@ class PinocchioRobot:
         self.pin, self.robot, src = pin, robot, robot.urdf
         self.fixed = self._load(src, None)
         self.free = self._load(src, pin.JointModelFreeFlyer())
-        self.fixed_data, self.free_data = self.fixed.createData(), self.free.createData()
         root = self.free.inertias[1]
         self.body_mass, self.body_com, self.body_inertia = root.mass, np.array(root.lever), np.array(root.inertia)
         self.feet_fixed = [self._foot_frame(self.fixed, leg) for leg in robot.legs]
         self.feet_free = [self._foot_frame(self.free, leg) for leg in robot.legs]
-        self.fixed_data, self.free_data = self.fixed.createData(), self.free.createData()
+        self.fixed_data, self.free_data = self.fixed.createData(), self.free.createData()   # after the foot frames
         self.q_fixed = [self._indices(self.fixed, leg) for leg in robot.legs]
         self.q_free = [self._indices(self.free, leg) for leg in robot.legs]
 
