@@ -38,6 +38,11 @@ REAL_ROBOTS = {
 }
 
 
+# MuJoCo compiles these URDFs as they are; it refuses placeholder inertias (1e-6 kg links with a zero
+# moment: ANYmal, B1, Go1, HyQ) and drops the inertia of zero-mass links (Bolt's feet).
+MUJOCO_TAKES = {"a1", "go2", "laikago", "quadruped", "solo8", "solo12"}
+
+
 def robots_folder() -> Path:
     """The URDFs of the installed example-robot-data package (test data from the package index)."""
     return Path(importlib.metadata.distribution("example-robot-data").locate_file("cmeel.prefix/share/example-robot-data/robots"))
@@ -67,6 +72,8 @@ def test_real_robot_imports_generates_and_matches_pinocchio(name, tmp_path):
                                           "forward_dynamics", "ik", "robot_inverse_dynamics", "platform_inertia"}, table
     assert all(r.passed for r in pin_rows), table          # none skipped: passed means compared
     assert all(r.passed or r.skipped for r in results), table
+    (mujoco_row,) = [r for r in results if r.reference == "MuJoCo (original URDF)"]
+    assert mujoco_row.passed == (name in MUJOCO_TAKES), table   # the others: skipped, with MuJoCo's reason
     print(f"{name}: import + generate + build + verify {time.perf_counter() - t0:.1f} s")
 
 

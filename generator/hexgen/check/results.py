@@ -38,12 +38,14 @@ class Accumulator:
         self.r = CheckResult(check, reference, 0, 0.0, 0.0, tolerance)
         self.floor = floor
 
-    def add(self, got, want):
+    def add(self, got, want, scale: float = 0.0):
+        """One sample; relative to max(|want|, floor, scale): ``scale`` is the size of the terms the result
+        is computed from, where it can be much smaller than they are (a solve with cancelling terms)."""
         got, want = np.atleast_1d(np.asarray(got, float)), np.atleast_1d(np.asarray(want, float))
         err = float(np.max(np.abs(got - want))) if got.size else 0.0
         if not np.all(np.isfinite(got)):
             err = float("inf")
-        scale = max(float(np.max(np.abs(want))) if want.size else 0.0, self.floor)
+        scale = max(float(np.max(np.abs(want))) if want.size else 0.0, self.floor, scale)
         self.r.samples += 1
         self.r.max_abs = max(self.r.max_abs, err)
         self.r.max_rel = max(self.r.max_rel, err / scale)

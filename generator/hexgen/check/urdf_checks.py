@@ -15,12 +15,40 @@ from . import pinocchio_reference
 from .results import ROUND_OFF, Accumulator, CheckResult, State, robot_state
 
 REFERENCE = "Pinocchio (original URDF)"
+MUJOCO = "MuJoCo (original URDF)"
 LEG_CHECKS = ("fk", "jacobian", "jdot_qd", "mass_matrix", "kinetic_energy", "bias", "inverse_dynamics", "forward_dynamics")
 ROWS = LEG_CHECKS + ("ik", "platform_inertia", "robot_inverse_dynamics")
 
 
 def skipped_rows(why: str) -> list[CheckResult]:
     return [CheckResult(name, REFERENCE, 0, 0.0, 0.0, ROUND_OFF, skipped=why) for name in ROWS]
+
+
+def against_mujoco(robot: Robot, lib, samples: int, seed: int) -> list[CheckResult]:
+    """The full-robot inverse dynamics against MuJoCo's mj_inverse on the original URDF."""
+    if robot.urdf is None:
+        return []
+    skip = lambda why: [CheckResult("robot_inverse_dynamics", MUJOCO, 0, 0.0, 0.0, ROUND_OFF, skipped=why)]
+    from . import mujoco_reference
+    if not mujoco_reference.available():
+        return skip("MuJoCo not installed (pip install 'hexgen[verify]')")
+    problem = pinocchio_reference.source_problem(robot)
+    if problem:
+        return skip(problem)
+    if robot.urdf.frozen:
+        return skip("frozen joints: MuJoCo's root body would not include the frozen limbs (Pinocchio's rows do)")
+    from .mujoco_urdf import MujocoUrdf
+    try:
+        ref = MujocoUrdf(robot)
+    except ValueError as e:   # MuJoCo checks each link's inertia before merging (ANYmal C's camera, HyQ)
+        return skip(f"MuJoCo cannot take this URDF as it is: {str(e).splitlines()[0][:150]}")
+    st = State(robot, seed)
+    acc = Accumulator("robot_inverse_dynamics", MUJOCO, ROUND_OFF)
+    for _ in range(samples):
+        Q, QD, QDD, F, g, w, dw, a = robot_state(robot, st)
+        tau, wrench = ref.inverse_dynamics(Q, QD, QDD, F, g, w, dw, a, body_velocity=st.rng.normal(size=3))
+        acc.add(np.concatenate(lib.robot_inverse_dynamics(Q, QD, QDD, F, g, w, dw, a)), np.concatenate([tau, wrench]))
+    return [acc.r]
 
 
 def against_pinocchio(robot: Robot, lib, samples: int, seed: int, bias_floor: float) -> list[CheckResult]:
@@ -52,7 +80,9 @@ def against_pinocchio(robot: Robot, lib, samples: int, seed: int, bias_floor: fl
             acc["bias"].add(lib.leg_bias(j, q, qd, g), want["bias"])
             acc["inverse_dynamics"].add(lib.leg_inverse_dynamics(j, q, qd, qdd, g, f), want["inverse_dynamics"])
             tau, qdd_pin = want["forward_dynamics"]
-            acc["forward_dynamics"].add(lib.leg_forward_dynamics(j, q, qd, tau, g, f), qdd_pin)
+            # qdd = M^-1 (tau + J^T f - H): relative to the size of those terms through M^-1
+            terms = np.abs(np.linalg.inv(want["mass_matrix"])) @ (np.abs(tau) + np.abs(want["jacobian"].T @ f) + np.abs(want["bias"]))
+            acc["forward_dynamics"].add(lib.leg_forward_dynamics(j, q, qd, tau, g, f), qdd_pin, scale=float(terms.max()))
         _ik_round_trip(robot, lib, ref, Q, acc["ik"])
         Q, QD, QDD, F, g, w, dw, a = robot_state(robot, st)
         tau, wrench = ref.robot_inverse_dynamics(Q, QD, QDD, F, g, w, dw, a, body_velocity=st.rng.normal(size=3))

@@ -48,6 +48,8 @@ def verify(robot: Robot, lib: HexgenLibrary, samples: int = 100, seed: int = 0, 
         progress("checking against Pinocchio on the original URDF")
         results += urdf_checks.against_pinocchio(robot, lib, samples, seed + 4,
                                                  max(_gravity_torque_scale(leg) for leg in robot.legs))
+        if use_mujoco:
+            results += urdf_checks.against_mujoco(robot, lib, samples, seed + 5)
     if single:
         results = [_as_float_budget(r) for r in results]
     return results

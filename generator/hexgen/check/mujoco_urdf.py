@@ -1,0 +1,88 @@
+"""MuJoCo compiling the *original* URDF: the second outside reference of an imported robot's inverse dynamics.
+
+MuJoCo parses the URDF itself; only what it cannot take is removed first (visual and collision
+elements, whose meshes need not be installed, and simulator-specific tags). ``fusestatic`` lets
+MuJoCo merge the fixed links itself, so the root body's inertia (MuJoCo's own) gives the platform CoG.
+Joint damping, friction loss and armature are zeroed and constraints disabled: mj_inverse then
+returns the rigid-body inverse dynamics only, as hx_robot_inverse_dynamics defines it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..description.model import Robot
+
+
+def _massless_with_inertia(link) -> bool:
+    mass, inertia = link.find("inertial/mass"), link.find("inertial/inertia")
+    if mass is None or inertia is None or float(mass.get("value", 0)) != 0:
+        return False
+    return any(float(inertia.get(k, 0)) != 0 for k in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz"))
+
+
+class MujocoUrdf:
+    def __init__(self, robot: Robot):
+        import mujoco
+        from lxml import etree
+        self.mj, self.robot = mujoco, robot
+        root = etree.fromstring(open(robot.urdf.file, "rb").read())
+        for tag in ("visual", "collision"):
+            for el in root.findall(f".//{tag}"):
+                el.getparent().remove(el)
+        for el in root.findall("gazebo") + root.findall("transmission") + root.findall("mujoco"):
+            root.remove(el)
+        massless = [link.get("name") for link in root.findall("link") if _massless_with_inertia(link)]
+        if massless:   # measured on Bolt: MuJoCo then agrees with hexgen on the URDF with those inertias zeroed
+            raise ValueError(f"MuJoCo ignores the inertia of zero-mass links ({', '.join(massless[:3])}); "
+                             "Pinocchio, which keeps it as hexgen does, is the reference here")
+        extension = etree.SubElement(root, "mujoco")
+        etree.SubElement(extension, "compiler", fusestatic="true", discardvisual="true", balanceinertia="false")
+        spec = mujoco.MjSpec.from_string(etree.tostring(root).decode())
+        base = spec.body(robot.urdf.base_link)
+        base.add_freejoint()
+        for joint in spec.joints:
+            joint.damping = np.zeros_like(joint.damping)
+            joint.frictionloss, joint.armature = 0.0, 0.0
+        for leg in robot.legs:
+            m = robot.urdf.leg(leg.name)
+            spec.body(m.foot_link).add_site(name=f"hexgen_foot_{leg.name}", pos=[float(v) for v in m.foot_offset])
+        self.model = spec.compile()
+        self.model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONSTRAINT | mujoco.mjtDisableBit.mjDSBL_CONTACT
+        self.data = mujoco.MjData(self.model)
+        root_id = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, robot.urdf.base_link)
+        self.body_com = np.array(self.model.body_ipos[root_id])
+        self.body_quat = np.array(self.model.body_iquat[root_id])
+        self.sites = [mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SITE, f"hexgen_foot_{leg.name}") for leg in robot.legs]
+        self.qpos, self.dofs = [], []
+        for leg in robot.legs:
+            for name in robot.urdf.leg(leg.name).joints:
+                jid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, name)
+                if jid < 0:
+                    raise ValueError(f"MuJoCo finds no joint {name!r} in {robot.urdf.file}")
+                self.qpos.append(self.model.jnt_qposadr[jid])
+                self.dofs.append(self.model.jnt_dofadr[jid])
+
+    def inverse_dynamics(self, Q, QD, QDD, F, g, omega, domega, accel, body_velocity):
+        """(tau, wrench [force; moment about the CoG]) as hx_robot_inverse_dynamics defines them: body axes =
+        world axes (root orientation identity); ``accel`` is the CoG's, MuJoCo's free joint is at the root origin."""
+        mj, m, d = self.mj, self.model, self.data
+        m.opt.gravity[:] = g
+        c = self.body_com
+        w, dw = np.asarray(omega, float), np.asarray(domega, float)
+        d.qpos[:] = 0.0
+        d.qpos[:7] = (0.0, 0.0, 0.5, 1.0, 0.0, 0.0, 0.0)
+        d.qvel[:], d.qacc[:] = 0.0, 0.0
+        d.qpos[self.qpos], d.qvel[self.dofs], d.qacc[self.dofs] = Q, QD, QDD
+        d.qvel[:3] = np.asarray(body_velocity, float) + np.cross(w, -c)           # the root origin's velocity
+        d.qvel[3:6] = w
+        d.qacc[:3] = np.asarray(accel, float) + np.cross(dw, -c) + np.cross(w, np.cross(w, -c))
+        d.qacc[3:6] = dw
+        mj.mj_inverse(m, d)
+        gen = d.qfrc_inverse.copy()
+        for j, sid in enumerate(self.sites):
+            jac = np.zeros((3, m.nv))
+            mj.mj_jacSite(m, d, jac, None, sid)
+            gen -= jac.T @ F[3 * j:3 * j + 3]
+        force, moment = gen[:3], gen[3:6] - np.cross(c, gen[:3])
+        return gen[self.dofs], np.concatenate([force, moment])
