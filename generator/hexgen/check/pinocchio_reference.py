@@ -141,20 +141,26 @@ class PinocchioRobot:
         pin.framesForwardKinematics(m, d, self.configuration(m, self.q_fixed, Q))
         return [d.oMf[fid].translation - self.body_com for fid in self.feet_fixed]
 
-    def robot_inverse_dynamics(self, Q, QD, QDD, F, g, omega, domega, accel, body_velocity):
-        """(tau, wrench [force; moment about the CoG]) as hx_robot_inverse_dynamics defines them: body axes
-        = world axes; ``accel`` is the CoG's acceleration, Pinocchio's base is the root link's origin."""
-        pin, m, d = self.pin, self.free, self.free_data
-        m.gravity.linear = np.asarray(g, float)
+    def free_inputs(self, Q, QD, QDD, omega, domega, accel, body_velocity=(0.0, 0.0, 0.0)):
+        """Pinocchio's (q, v, a) of the free-flyer model for hexgen's robot state: body axes = world axes;
+        ``accel`` is the CoG's classical acceleration, Pinocchio's base is the root link's origin and its
+        ``a`` a spatial acceleration (classical minus omega x v)."""
         c = self.body_com
         w, dw = np.asarray(omega, float), np.asarray(domega, float)
         v_origin = np.asarray(body_velocity, float) + np.cross(w, -c)
         a_origin = np.asarray(accel, float) + np.cross(dw, -c) + np.cross(w, np.cross(w, -c))
         base_q = np.array([0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 1.0])
+        m = self.free
         q = self.configuration(m, self.q_free, Q, base_q)
         v = self.velocity(m, self.q_free, QD, np.concatenate([v_origin, w]))
-        # spatial acceleration of the base: classical minus omega x v
         a = self.velocity(m, self.q_free, QDD, np.concatenate([a_origin - np.cross(w, v_origin), dw]))
+        return q, v, a
+
+    def robot_inverse_dynamics(self, Q, QD, QDD, F, g, omega, domega, accel, body_velocity):
+        """(tau, wrench [force; moment about the CoG]) as hx_robot_inverse_dynamics defines them."""
+        pin, m, d = self.pin, self.free, self.free_data
+        m.gravity.linear = np.asarray(g, float)
+        q, v, a = self.free_inputs(Q, QD, QDD, omega, domega, accel, body_velocity)
         gen = pin.rnea(m, d, q, v, a).copy()
         pin.computeJointJacobians(m, d, q)
         pin.updateFramePlacements(m, d)
@@ -162,6 +168,7 @@ class PinocchioRobot:
             J = pin.getFrameJacobian(m, d, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
             gen -= J.T @ F[3 * j:3 * j + 3]
         tau = np.array([gen[iv] for leg in self.q_free for (_, _, _, iv) in leg])
+        c = self.body_com
         force, moment = gen[:3], gen[3:6] - np.cross(c, gen[:3])
         return tau, np.concatenate([force, moment])
 

@@ -1,0 +1,171 @@
+"""Speed on imported robots: the generated C against Pinocchio (C++) built from the ORIGINAL URDF.
+
+    .venv/bin/python benchmarks/urdf_speed.py [--robots a1,solo12,...|all] [--states N] [--repeats R]
+    (make bench runs it for A1, Solo12, ANYmal B and HyQ)
+
+Per robot of example-robot-data: import, generate, build with -O3 -march=native -ffp-contract=fast (as
+Pinocchio is compiled here), then one process (urdf_bench.cpp) times, interleaved pass by pass:
+leg 0's ID, M and FD against Pinocchio's RNEA, CRBA and ABA on the URDF reduced to that leg, and the
+full-robot ID against Pinocchio's free-flyer RNEA (foot forces zero). Every result is checked against
+Pinocchio's own Python results before timing. Joint angles are drawn within the limits clipped to
+[-pi, pi]. Ratios are Pinocchio / hexgen per pass: median and range
+over the passes. Targets (issue 13): >= 8x for the leg functions, >= 5x for the robot ID.
+Writes benchmarks/results_urdf_speed.json.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "generator"))
+sys.path.insert(0, str(ROOT / "tests"))
+
+from hexgen.build.host import build_host  # noqa: E402
+from hexgen.check.pinocchio_reference import PinocchioRobot  # noqa: E402
+from hexgen.description.loader import load_robot_text  # noqa: E402
+from hexgen.description.urdf_import import import_urdf  # noqa: E402
+from hexgen.emit.generate import generate  # noqa: E402
+from hexgen.emit.writer import write_tree  # noqa: E402
+from test_urdf_import import REAL_ROBOTS, robots_folder  # noqa: E402
+
+DEFAULT = ("a1", "solo12", "anymal_b", "hyq")
+TARGETS = {"leg_inverse_dynamics": 8.0, "leg_mass_matrix": 8.0, "leg_forward_dynamics": 8.0, "robot_inverse_dynamics": 5.0}
+G = np.array([0.0, 0.0, -9.81])
+
+
+def leg_model(ref: PinocchioRobot, robot):
+    """The original URDF's fixed-base model reduced to leg 0 (every other joint locked at 0)."""
+    import pinocchio as pin
+    m = ref.fixed
+    keep = {name for name in robot.urdf.leg(robot.legs[0].name).joints}
+    lock = [jid for jid in range(1, m.njoints) if m.names[jid] not in keep]
+    reduced = pin.buildReducedModel(m, lock, pin.neutral(m))
+    reduced.gravity.linear = G
+    cols = [reduced.idx_vs[reduced.getJointId(name)] for name in robot.urdf.leg(robot.legs[0].name).joints]
+    return reduced, cols
+
+
+def within_a_turn(joints):
+    """Joint ranges clipped to [-pi, pi]: Solo12's URDF allows +-10 rad and ANYmal's +-9.42; beyond a turn
+    the angles repeat, and hexgen's sincos takes its slower argument-reduction path (issue 6) there."""
+    lo = np.array([max(j.lower.radians, -np.pi) for j in joints])
+    hi = np.array([min(j.upper.radians, np.pi) for j in joints])
+    return lo, hi
+
+
+def states(robot, ref: PinocchioRobot, reduced, cols, n_leg: int, n_rob: int, seed: int = 0):
+    import pinocchio as pin
+    rng = np.random.default_rng(seed)
+    data = reduced.createData()
+    joints = robot.legs[0].model.joints
+    lo, hi = within_a_turn(joints)
+    n, legs = robot.leg_dof, []
+    for _ in range(n_leg):
+        q, qd, qdd = rng.uniform(lo, hi), rng.normal(0, 2, n), rng.normal(0, 5, n)
+        pq, pv, pa = pin.neutral(reduced), np.zeros(reduced.nv), np.zeros(reduced.nv)
+        pq[cols], pv[cols], pa[cols] = q, qd, qdd        # revolute legs: nq = nv here
+        tau_pin = pin.rnea(reduced, data, pq, pv, pa).copy()
+        M_pin = pin.crba(reduced, data, pq).copy()
+        M_pin = np.triu(M_pin) + np.triu(M_pin, 1).T
+        fd_pin = pin.aba(reduced, data, pq, pv, tau_pin).copy()
+        tau = tau_pin[cols]
+        legs.append(np.concatenate([q, qd, qdd, tau, pq, pv, pa, tau_pin, M_pin[np.ix_(cols, cols)].ravel(), tau, qdd,
+                                    M_pin.ravel(), tau_pin, fd_pin]))
+    robots = []
+    L = robot.num_legs
+    for _ in range(n_rob):
+        Q = np.concatenate([rng.uniform(*within_a_turn(leg.model.joints)) for leg in robot.legs])
+        QD, QDD = rng.normal(0, 2, L * n), rng.normal(0, 5, L * n)
+        w, dw, a = rng.normal(0, 1, 3), rng.normal(0, 3, 3), rng.normal(0, 3, 3)
+        tau, wrench = ref.robot_inverse_dynamics(Q, QD, QDD, np.zeros(3 * L), G, w, dw, a, body_velocity=np.zeros(3))
+        pq, pv, pa = ref.free_inputs(Q, QD, QDD, w, dw, a)
+        ptau = pin.rnea(ref.free, ref.free_data, pq, pv, pa).copy()
+        robots.append(np.concatenate([Q, QD, QDD, w, dw, a, pq, pv, pa, tau, wrench, ptau]))
+    return legs, robots
+
+
+def harness(gen: Path, lib: Path, out: Path) -> Path:
+    import pinocchio
+    cmeel = Path(pinocchio.__file__).resolve()
+    while cmeel.name != "cmeel.prefix":
+        cmeel = cmeel.parent
+    defs = ["-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30", "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
+            "-DBOOST_FUSION_INVOKE_MAX_ARITY=12"]
+    subprocess.run(["g++", "-std=c++17", "-O3", "-march=native", "-ffp-contract=fast", "-DNDEBUG", "-w", *defs, f"-I{gen}",
+                    f"-I{cmeel / 'include'}", f"-I{cmeel / 'include' / 'eigen3'}", str(ROOT / "benchmarks" / "urdf_bench.cpp"),
+                    str(lib / "libhexgen.a"), f"-L{cmeel / 'lib'}", "-lpinocchio_default", "-lboost_serialization",
+                    f"-Wl,-rpath,{cmeel / 'lib'}", "-lm", "-o", str(out)], check=True)
+    return out
+
+
+def measure(name: str, n_states: int, repeats: int, folder: Path) -> dict:
+    urdf = robots_folder() / REAL_ROBOTS[name]
+    imported = import_urdf(urdf, toml_dir=folder)
+    toml = folder / f"{name}.toml"
+    toml.write_text(imported.text)
+    robot = load_robot_text(imported.text, toml)
+    gen = write_tree(generate(robot).files, folder / "gen")
+    build_host(gen, folder / "lib", opt="-O3 -march=native -ffp-contract=fast")
+    ref = PinocchioRobot(robot)
+    ref.free.gravity.linear = G
+    reduced, cols = leg_model(ref, robot)
+    legs, robots = states(robot, ref, reduced, cols, n_states, max(100, n_states // 4))
+    with open(folder / "states.bin", "wb") as fh:
+        np.array([len(legs), len(robots)], dtype=np.int32).tofile(fh)
+        np.array(legs, dtype=np.float64).tofile(fh)
+        np.array(robots, dtype=np.float64).tofile(fh)
+    reduced.saveToText(str(folder / "pin_leg.txt"))
+    ref.free.saveToText(str(folder / "pin_robot.txt"))
+    print(f"{name}: compiling the harness (Pinocchio templates: about a minute) ...", file=sys.stderr)
+    exe = harness(gen, folder / "lib", folder / "urdf_bench")
+    proc = subprocess.run([str(exe), str(folder / "states.bin"), str(folder / "pin_leg.txt"), str(folder / "pin_robot.txt"),
+                           str(repeats)], capture_output=True, text=True)
+    if proc.returncode != 0:
+        raise RuntimeError(f"{name}: harness failed:\n{proc.stderr}")
+    rows = [json.loads(line) for line in proc.stdout.splitlines()]
+    times = {(r["contender"], r["function"]): r["passes_ns"] for r in rows}
+    out = {"robot": name, "states": n_states, "repeats": repeats, "functions": {}}
+    for fn, target in TARGETS.items():
+        hx, pn = np.array(times[("hexgen", fn)]), np.array(times[("pinocchio", fn)])
+        ratios = pn / hx
+        out["functions"][fn] = {"hexgen_ns": float(np.median(hx)), "pinocchio_ns": float(np.median(pn)),
+                                "ratio_median": float(np.median(ratios)), "ratio_min": float(ratios.min()),
+                                "ratio_max": float(ratios.max()), "target": target, "met": bool(np.median(ratios) >= target)}
+    return out
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--robots", default=",".join(DEFAULT), help="comma-separated names, or all")
+    ap.add_argument("--states", type=int, default=1000)
+    ap.add_argument("--repeats", type=int, default=15)
+    args = ap.parse_args()
+    names = sorted(REAL_ROBOTS) if args.robots == "all" else args.robots.split(",")
+    results = []
+    for name in names:
+        with tempfile.TemporaryDirectory(prefix=f"hexgen-urdf-bench-{name}-") as tmp:
+            results.append(measure(name, args.states, args.repeats, Path(tmp)))
+    print("| robot | function | hexgen (ns) | Pinocchio (ns) | ratio median [range] | target | met |")
+    print("|---|---|---|---|---|---|---|")
+    for r in results:
+        for fn, f in r["functions"].items():
+            print(f"| {r['robot']} | {fn} | {f['hexgen_ns']:.1f} | {f['pinocchio_ns']:.1f} | {f['ratio_median']:.1f}x "
+                  f"[{f['ratio_min']:.1f}-{f['ratio_max']:.1f}] | {f['target']:.0f}x | {'yes' if f['met'] else 'NO'} |")
+    path = ROOT / "benchmarks" / "results_urdf_speed.json"
+    path.write_text(json.dumps({"machine": platform.platform(), "processor": platform.processor(), "robots": results}, indent=1) + "\n")
+    print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
