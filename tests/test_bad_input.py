@@ -250,3 +250,17 @@ def test_build_in_a_path_make_cannot_take(tmp_path):
     assert any(folder.rglob("libhexgen.so"))
     assert np.all(np.isfinite(lib.leg_fk(0, np.zeros(robot.leg_dof))))
     assert not list(Path(tempfile.gettempdir()).glob("hexgen-make-*"))
+
+
+def test_a_plan_error_leaves_nothing_behind(tmp_path, capsys):
+    """exit 4 (the plan cannot be followed: here one gait group for the tripod): the controller the run
+    built is removed again; what the user had in the folder stays."""
+    from conftest import QUADRUPED
+    fresh = tmp_path / "run"
+    assert main(["simulate", str(QUADRUPED), "--plant", "model", "-o", str(fresh), "--no-plots", "-q"]) == 4
+    assert "nothing written" in capsys.readouterr().err and not fresh.exists()
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("keep me")
+    assert main(["simulate", str(QUADRUPED), "--plant", "model", "-o", str(mine), "--no-plots", "-q"]) == 4
+    assert sorted(os.listdir(mine)) == ["notes.txt"]

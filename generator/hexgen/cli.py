@@ -163,11 +163,13 @@ def cmd_simulate(args) -> int:
     if out.exists() and not out.is_dir():
         from .emit.writer import OutputFolderError
         raise OutputFolderError(f"-o {out} is a file; pass a folder for the run's log, summary and plots")
+    before = set(os.listdir(out)) if out.is_dir() else None
     try:
         result = simulate(robot, scenario, args.plant, out, say=say, quiet=args.quiet,
                           animate_fps=args.fps if args.animate else 0.0)
     except PlanError as e:
-        print(f"hexgen: the plan cannot be followed: {e}", file=sys.stderr)
+        _remove_what_this_run_made(out, before)
+        print(f"hexgen: the plan cannot be followed: {e} (nothing written)", file=sys.stderr)
         return 4
     say(f"writing log, summary{'' if args.no_plots else ' and plots'} to {out}")
     summary = write_run(result, out, make_plots=not args.no_plots)
@@ -177,6 +179,19 @@ def cmd_simulate(args) -> int:
     print(f"files in {out}: summary.json, log.npz, log.csv" + ("" if args.no_plots else ", *.png")
           + (", walk.gif" if result.frames else (f" (animation {result.info['animation']})" if args.animate else "")))
     return 0 if result.outcome == "completed" else 5
+
+
+def _remove_what_this_run_made(out: Path, before: set | None) -> None:
+    """A run stopped before its results: remove the entries it created in ``out`` (the controller it
+    built, the plant's model), and ``out`` itself if the run created it; what was there stays."""
+    import shutil
+    if not out.is_dir():
+        return
+    for name in set(os.listdir(out)) - (before or set()):
+        path = out / name
+        shutil.rmtree(path) if path.is_dir() and not path.is_symlink() else path.unlink()
+    if before is None and not os.listdir(out):
+        out.rmdir()
 
 
 def cmd_firmware(args) -> int:
