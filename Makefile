@@ -8,7 +8,7 @@ DEMO_DIR := build/demo
 
 ROBOTS_DIR = $(shell $(PY) -c "import importlib.metadata as m; print(m.distribution('example-robot-data').locate_file('cmeel.prefix/share/example-robot-data/robots'))" 2>/dev/null)
 
-.PHONY: import-examples demo test venv deps-demo deps-test deps-firmware deps-simulate deps-bench regenerate verify simulate bench firmware-test \
+.PHONY: import-examples firmware-report-a1 demo test venv deps-demo deps-test deps-firmware deps-simulate deps-bench regenerate verify simulate bench firmware-test \
         firmware-report fuzz clean test-steps demo-steps
 
 # System packages: tools/system_deps.py is the one list (installs the missing ones with apt-get on Debian).
@@ -90,6 +90,10 @@ firmware-test: deps-firmware $(PY)
 # firmware-test + flash/RAM/stack/heap/soft-float/instruction figures -> docs/firmware.md, build/firmware/report.json
 firmware-report: deps-firmware $(PY)
 	$(VENV)/bin/hexgen firmware report $(CONFIG) --doc docs/firmware.md
+
+# The same report for an imported quadruped (A1 from example-robot-data, issue 13): docs/firmware_a1.md
+firmware-report-a1: deps-firmware import-examples
+	$(VENV)/bin/hexgen firmware report build/robots/a1.toml -o build/firmware-a1 --doc docs/firmware_a1.md
 
 FUZZ_SECONDS ?= 300
 fuzz: deps-firmware $(PY)

@@ -220,7 +220,7 @@ def cmd_firmware(args) -> int:
         return 0 if all(r.passed for r in reports.values()) else 1
     result = firmware.report(robot, folder, say, fuzz_seconds=args.seconds)
     doc = Path(args.doc) if args.doc else folder / "firmware.md"   # inside -o unless asked otherwise
-    write_file_atomically(doc, markdown(result), "--doc")
+    write_file_atomically(doc, markdown(result, args.config, str(Path(args.output) / "report.json")), "--doc")
     for row in result["figures"]:
         print(f"[{'met ' if row['met'] else 'MISS'}] {row['figure']}: {row['value']} (limit {row['limit']})")
     print(f"wrote {folder / 'report.json'} and {doc}")

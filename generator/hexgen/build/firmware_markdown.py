@@ -6,8 +6,8 @@ from .footprint import ENTRY_POINTS
 
 INTRO = """# Firmware targets
 
-Written by `make firmware-report` (`hexgen firmware report`) on {date} for robot `{robot}`; the raw
-figures are in `build/firmware/report.json`. Re-run it to reproduce every number below.
+Written by `hexgen firmware report {config}` on {date} for robot `{robot}`; the raw figures are in
+`{report}`. Re-run it to reproduce every number below.
 
 How each figure is obtained:
 - **Errors**: every target runs the same verification vectors (`hexgen.check.vectors`: {count} vectors,
@@ -41,10 +41,11 @@ def _e(x) -> str:
     return "-" if x is None else f"{x:.1e}"
 
 
-def markdown(result: dict) -> str:
+def markdown(result: dict, config: str = "configs/hexapod_paper.toml", report: str = "build/firmware/report.json") -> str:
+    """``config`` and ``report``: the description and report.json the figures came from (named in the text)."""
     targets = result["targets"]
     count = next((sum(f["vectors"] for f in t["functions"].values()) for t in targets.values()), 0)
-    out = [INTRO.format(date=result["date"], robot=result["robot"], count=count)]
+    out = [INTRO.format(date=result["date"], robot=result["robot"], count=count, config=config, report=report)]
     out.append("## Figures (issue 5)\n\n| figure | measured | limit | met |\n|---|---:|---:|---|")
     for r in result["figures"]:
         v = r["value"]
