@@ -22,6 +22,10 @@ from .urdf_legs import LegChain, LegLayout
 
 _LINE = 1e-9      # axes closer than this to parallel (sin of the angle) are parallel
 _LENGTH = 1e-12   # m: shorter distances are zero
+# rad: URDFs write pi/2 rounded (1.57079632679 is 4.9e-12 short; ANYmal C's and HyQ's are): closer than
+# this to a multiple of 90 deg is that multiple, so the leg's structure (and its closed-form IK) is seen.
+# The geometry moves by at most RIGHT_ANGLE * reach (1e-10 m per m), far inside verify's 1e-9.
+RIGHT_ANGLE = 1e-10
 SNAP_REL = 1e-13  # inertia entries and offsets below this fraction of their scale are round-off: zero
 
 
@@ -166,12 +170,12 @@ def _link(body, rel: np.ndarray) -> LinkParams:
 
 
 def _angle(a: float) -> float:
-    """Wrapped to (-pi, pi]; within 1e-12 rad of a multiple of 90 deg it is that multiple."""
+    """Wrapped to (-pi, pi]; within RIGHT_ANGLE of a multiple of 90 deg it is that multiple."""
     a = math.remainder(a, 2 * math.pi)
     if a <= -math.pi:
         a += 2 * math.pi
     quarter = round(a / (math.pi / 2))
-    return quarter * (math.pi / 2) if abs(a - quarter * math.pi / 2) < 1e-12 else a
+    return quarter * (math.pi / 2) if abs(a - quarter * math.pi / 2) < RIGHT_ANGLE else a
 
 
 def _len(x: float) -> float:
