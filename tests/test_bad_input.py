@@ -264,3 +264,33 @@ def test_a_plan_error_leaves_nothing_behind(tmp_path, capsys):
     (mine / "notes.txt").write_text("keep me")
     assert main(["simulate", str(QUADRUPED), "--plant", "model", "-o", str(mine), "--no-plots", "-q"]) == 4
     assert sorted(os.listdir(mine)) == ["notes.txt"]
+
+
+def test_an_unsatisfiable_scenario_stops_cleanly(tmp_path):
+    """f_min = 1000 N per foot (no robot here weighs that): the model plant runs away; the run ends
+    "diverged" with exit 5, a valid summary.json and the reason, not an internal error."""
+    import json
+    from conftest import ROOT
+    scenario = tmp_path / "fmin.toml"
+    text = (ROOT / "configs" / "crawl_paper.toml").read_text()
+    scenario.write_text("\n".join('f_min = "1000 N"' if line.startswith("f_min") else line for line in text.splitlines()) + "\n")
+    out = tmp_path / "run"
+    assert main(["simulate", str(PAPER), "--scenario", str(scenario), "--plant", "model", "-o", str(out),
+                 "--no-plots", "--duration", "2", "-q"]) == 5
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["outcome"] in ("diverged", "unbalanced", "controller error") and "t =" in summary["message"]
+
+
+def test_animate_without_an_off_screen_gl_still_runs(tmp_path):
+    """--animate where MuJoCo gets no GL context (here: GLX without a display): the walk runs, the
+    output says why there is no walk.gif, and nothing crashes."""
+    import subprocess
+    import sys
+    from conftest import hexgen_cli_env
+    env = dict(hexgen_cli_env(), MUJOCO_GL="glx")
+    env.pop("DISPLAY", None)
+    proc = subprocess.run([sys.executable, "-m", "hexgen.cli", "simulate", "--plant", "mujoco", "-o", str(tmp_path / "run"),
+                           "--no-plots", "--duration", "0.3", "--animate", "-q"], capture_output=True, text=True, env=env)
+    assert proc.returncode in (0, 5), proc.stderr
+    assert "animation not rendered" in proc.stdout and "Traceback" not in proc.stderr
+    assert not (tmp_path / "run" / "walk.gif").exists()

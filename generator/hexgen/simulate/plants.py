@@ -44,6 +44,7 @@ class ModelPlant:
         self.n, self.L = plant_lib.leg_dof, plant_lib.num_legs
         self.g = np.array([0.0, 0.0, -gravity])
         self.t = 0.0
+        self.failure = ""   # why the state became non-finite, when the plant knows
 
     def reset(self, q0, qd0):
         self.q, self.qd, self.t = np.array(q0, dtype=float), np.array(qd0, dtype=float), 0.0
@@ -56,8 +57,9 @@ class ModelPlant:
         for j in range(self.L):
             s = slice(n * j, n * j + n)
             status, (qdd,) = self.lib.call("hx_leg_forward_dynamics", j, q[s], qd[s], tau[s], g_eff, f[3 * j:3 * j + 3])
-            if status != 0:
-                raise FloatingPointError(f"plant forward dynamics of leg {j}: {self.lib.status_string(status)}")
+            if status != 0:   # the state runs away (e.g. torques far beyond any balance): the run ends "diverged"
+                self.failure = self.failure or f"plant forward dynamics of leg {j}: {self.lib.status_string(status)}"
+                qdd = np.full(n, np.nan)
             out[s] = qdd
         return out
 

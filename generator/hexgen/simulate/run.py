@@ -121,7 +121,8 @@ def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quie
             ref = plan.at(t)
             st = sim.state()
             if not (np.all(np.isfinite(st.q)) and np.all(np.isfinite(st.qd)) and np.all(np.isfinite(st.body_p))):
-                outcome, message = "diverged", f"the plant state became non-finite at t = {t:.3f} s"
+                why = getattr(sim, "failure", "")
+                outcome, message = "diverged", f"the plant state became non-finite at t = {t:.3f} s" + (f" ({why})" if why else "")
                 break
             tilt = math.acos(max(-1.0, min(1.0, st.body_R[2, 2])))
             if tilt > scenario.max_tilt or st.body_p[2] < ref.body_p[2] - 0.1:
