@@ -80,6 +80,7 @@ bench: deps-bench $(PY)
 	$(PY) benchmarks/fdp_bench.py
 	$(PY) benchmarks/fdp_reduction.py
 	$(PY) benchmarks/urdf_speed.py
+	$(PY) benchmarks/fdp_postcondition_cost.py
 	$(PY) benchmarks/control_bench.py
 
 # Cross builds for Cortex-M4F (float), Cortex-M7 (double) and aarch64, run in QEMU, plus ASan/UBSan.

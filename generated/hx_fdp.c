@@ -439,7 +439,11 @@ int hx_fdp_solve(const hx_fdp_input *in, hx_fdp_output *out, hx_fdp_workspace *w
   }
   out->residual = hx_equilibrium_residual(in, out->f);
   out->iterations = iterations;
+#ifndef HX_FDP_BENCHMARK_WITHOUT_POSTCONDITION /* defined only by benchmarks/fdp_postcondition_cost.py, to time the check */
   if (status == HX_OK && !hx_fdp_postcondition(in, out, ws, tau_max, sides)) return hx_fdp_fail(out, HX_ERR_INACCURATE);
+#else
+  (void)hx_fdp_postcondition;
+#endif
   if (status != HX_OK && !hx_fdp_outputs_finite(out)) return hx_fdp_fail(out, HX_ERR_NONFINITE_OUTPUT);
   return status;
 }
