@@ -4,6 +4,7 @@ to the double-precision references (kinematics and dynamics, and the force distr
 from __future__ import annotations
 
 import subprocess
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -86,3 +87,32 @@ def test_float_fdp_matches_double(float_build, paper, quadruped):
             assert np.abs(a.f - b.f).max() <= 1e-3, k    # newtons
             compared += 1
     assert compared >= 30
+
+
+def test_float_fallback_is_the_minimiser_of_its_penalty(float_build):
+    """Issue 12: beyond the torque limits (the report's W = (0, 0, -1000 N, 0, 0, 0) on tripod A, and
+    random heavy wrenches) the float fallback must be the minimiser of what it states, 1/2 |f|^2 +
+    rho/2 |E f - e|^2 (rho = 1e2 in float) under friction, contact and torque limits: quadprog on
+    that problem, to 1e-3 of the force scale."""
+    import quadprog
+    import sys
+    sys.path.insert(0, str(Path(__file__).parent))
+    from test_fdp import c_solve, reference, standing
+    robot, _, lib32, _ = float_build
+    scene, rho = standing(robot), 1e2
+    contacts = [[0, 1, 2], [3, 4, 5]] if robot.num_legs == 6 else [[0, 1, 2, 3], [0, 1, 3]]
+    rng = np.random.default_rng(4)
+    wrenches = [np.array([0.0, 0.0, -1000.0, 0.0, 0.0, 0.0])]
+    wrenches += [np.concatenate([rng.normal(0, 50, 2), [-rng.uniform(300, 2000)], rng.normal(0, 20, 3)]) for _ in range(10)]
+    compared = 0
+    for W in wrenches:
+        for contact in contacts:
+            res = c_solve(lib32, scene, contact, W)
+            if res.status != 8:                              # only the infeasible ones have a fallback
+                continue
+            qp, _ = reference(scene, contact, W)
+            x = quadprog.solve_qp(qp.H + rho * qp.E.T @ qp.E, rho * qp.E.T @ qp.e, qp.C.T, qp.d, 0)[0]
+            f = res.f[contact].reshape(-1)
+            assert np.abs(f - x).max() <= 1e-3 * max(1.0, np.abs(x).max()), (W, contact)
+            compared += 1
+    assert compared >= 15
