@@ -294,3 +294,12 @@ def test_animate_without_an_off_screen_gl_still_runs(tmp_path):
     assert proc.returncode in (0, 5), proc.stderr
     assert "animation not rendered" in proc.stdout and "Traceback" not in proc.stderr
     assert not (tmp_path / "run" / "walk.gif").exists()
+
+
+def test_firmware_output_path_make_cannot_take_is_refused(tmp_path, capsys):
+    """The cross builds cannot go through symlinks as the host build does (ld map files, QEMU paths):
+    a plain one-line refusal naming -o, before anything is built."""
+    out = tmp_path / "fw dir #1"
+    assert main(["firmware", "test", str(PAPER), "-o", str(out), "--target", "cortex-m4f", "-q"]) == 2
+    err = capsys.readouterr().err
+    assert "-o" in err and "pass a plain one" in err and not out.exists()

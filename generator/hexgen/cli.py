@@ -202,6 +202,11 @@ def cmd_firmware(args) -> int:
     say = _progress(args.quiet)
     robot = load_robot(args.config)
     folder = Path(args.output)
+    from .build.host import make_unsafe
+    if make_unsafe(folder.resolve()):
+        from .emit.writer import OutputFolderError
+        raise OutputFolderError(f"-o {folder}: the cross toolchains (make, ld map files) cannot take blanks or any of "
+                                "': # $ % = ;' in the path; pass a plain one, e.g. -o build/firmware")
     if args.action == "fuzz":
         res = firmware.fuzz(robot, folder, args.seconds, say)
         print(f"hexgen firmware fuzz: {res['executions']} executions in {res['seconds']} s, "

@@ -49,15 +49,20 @@ def build_host(gen_dir: str | Path, out_dir: str | Path, cc: str | None = None, 
     return out / "libhexgen.so"
 
 
+def make_unsafe(path: Path) -> bool:
+    """True if GNU make (or a linker flag built from it) would split or interpret this path."""
+    return bool(_MAKE_UNSAFE.search(str(path)))
+
+
 @contextmanager
 def make_safe_paths(*paths: Path):
     """The paths as make can take them: unchanged when they can be, else through symlinks in a
     temporary folder whose own path is plain (a project in "My Robots/" builds like any other)."""
-    if not any(_MAKE_UNSAFE.search(str(p)) for p in paths):
+    if not any(make_unsafe(p) for p in paths):
         yield paths
         return
     base = tempfile.gettempdir()
-    folder = Path(tempfile.mkdtemp(prefix="hexgen-make-", dir=None if not _MAKE_UNSAFE.search(base) else "/tmp"))
+    folder = Path(tempfile.mkdtemp(prefix="hexgen-make-", dir="/tmp" if make_unsafe(Path(base)) else None))
     try:
         links = []
         for i, p in enumerate(paths):
