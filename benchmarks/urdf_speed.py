@@ -44,14 +44,46 @@ G = np.array([0.0, 0.0, -9.81])
 
 
 def leg_model(ref: PinocchioRobot, robot):
-    """The original URDF's fixed-base model reduced to leg 0 (every other joint locked at 0)."""
+    """Leg 0 alone, from the original URDF: the file with the other legs' subtrees cut off, parsed by
+    Pinocchio (for a fixed base that is exact; buildReducedModel would do the same but fails on URDFs
+    where a link and a joint share a name, e.g. ANYmal C's LF_HAA)."""
     import pinocchio as pin
-    m = ref.fixed
-    keep = {name for name in robot.urdf.leg(robot.legs[0].name).joints}
-    lock = [jid for jid in range(1, m.njoints) if m.names[jid] not in keep]
-    reduced = pin.buildReducedModel(m, lock, pin.neutral(m))
+    from lxml import etree
+    root = etree.fromstring(Path(robot.urdf.file).read_bytes())
+    joints = {j.get("name"): j for j in root.findall("joint")}
+    children = {}
+    for j in joints.values():
+        children.setdefault(j.find("parent").get("link"), []).append(j)
+    drop_links, drop_joints = set(), []
+    for leg in robot.legs[1:]:
+        first = joints[robot.urdf.leg(leg.name).joints[0]]
+        todo = [first]
+        while todo:
+            j = todo.pop()
+            drop_joints.append(j)
+            link = j.find("child").get("link")
+            drop_links.add(link)
+            todo += children.get(link, [])
+    for j in drop_joints:
+        root.remove(j)
+    for link in root.findall("link"):
+        if link.get("name") in drop_links:
+            root.remove(link)
+    for el in root.findall("transmission") + root.findall("gazebo"):
+        root.remove(el)
+    reduced = pin.buildModelFromXML(etree.tostring(root).decode())
     reduced.gravity.linear = G
-    cols = [reduced.idx_vs[reduced.getJointId(name)] for name in robot.urdf.leg(robot.legs[0].name).joints]
+    names = robot.urdf.leg(robot.legs[0].name).joints
+    if robot.urdf.frozen:
+        lock = [reduced.getJointId(n) for n, _ in robot.urdf.frozen if reduced.existJointName(n)]
+        q_ref = pin.neutral(reduced)
+        for n, value in robot.urdf.frozen:
+            if reduced.existJointName(n):
+                q_ref[reduced.idx_qs[reduced.getJointId(n)]] = value
+        reduced = pin.buildReducedModel(reduced, lock, q_ref)
+        reduced.gravity.linear = G
+    cols = [reduced.idx_vs[reduced.getJointId(name)] for name in names]
+    assert reduced.nv == len(names), "the leg model has other joints"
     return reduced, cols
 
 
@@ -162,7 +194,10 @@ def main() -> int:
             print(f"| {r['robot']} | {fn} | {f['hexgen_ns']:.1f} | {f['pinocchio_ns']:.1f} | {f['ratio_median']:.1f}x "
                   f"[{f['ratio_min']:.1f}-{f['ratio_max']:.1f}] | {f['target']:.0f}x | {'yes' if f['met'] else 'NO'} |")
     path = ROOT / "benchmarks" / "results_urdf_speed.json"
-    path.write_text(json.dumps({"machine": platform.platform(), "processor": platform.processor(), "robots": results}, indent=1) + "\n")
+    earlier = json.loads(path.read_text())["robots"] if path.exists() else []   # other robots' runs are kept
+    merged = {r["robot"]: r for r in earlier} | {r["robot"]: r for r in results}
+    path.write_text(json.dumps({"machine": platform.platform(), "processor": platform.processor(),
+                                "robots": [merged[k] for k in sorted(merged)]}, indent=1) + "\n")
     print(f"wrote {path}")
     return 0
 

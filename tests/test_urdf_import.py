@@ -133,6 +133,8 @@ def test_round_trip_with_hexgen_export(tmp_path):
         assert _import(urdf, toml) == 0
         original, imported = load_robot(config), load_robot(toml)
         assert abs(float(original.body.mass) - float(imported.body.mass)) < 1e-12
+        if config == PAPER:   # six identical legs: one shared leg model, as in the original
+            assert len(imported.leg_models) == 1
         by_name = {leg.name: leg for leg in imported.legs}
         rng = np.random.default_rng(0)
         for leg in original.legs:
@@ -196,6 +198,32 @@ def test_limbs_that_are_not_legs(tmp_path, capsys):
     _, lib = build_model(robot, tmp_path / "gen")
     rows = _pinocchio_rows(verify(robot, lib, samples=3, seed=2, use_mujoco=False))
     assert all(r.passed for r in rows), format_table(rows)
+
+
+def test_freeze_holds_joints_at_an_angle(tmp_path):
+    """--freeze every calf of A1 at -1.5 rad: 2-joint legs whose foot hangs where the URDF puts it at
+    that knee angle; Pinocchio's model of the same URDF with those joints locked at -1.5 agrees."""
+    urdf = robots_folder() / REAL_ROBOTS["a1"]
+    toml = tmp_path / "a1_frozen.toml"
+    calves = [f"--freeze={leg}_calf_joint=-1.5" for leg in ("FR", "FL", "RR", "RL")]
+    assert _import(urdf, toml, *calves) == 0
+    robot = load_robot(toml)
+    assert robot.leg_dof == 2 and dict(robot.urdf.frozen)["FR_calf_joint"] == -1.5
+    _, lib = build_model(robot, tmp_path / "gen")
+    rows = _pinocchio_rows(verify(robot, lib, samples=5, seed=2, use_mujoco=False))
+    assert rows and all(r.passed for r in rows), format_table(rows)
+
+
+def test_missing_pinocchio_is_reported_not_silent(tmp_path, monkeypatch):
+    from hexgen.check import pinocchio_reference
+    urdf = tmp_path / "paper.urdf"
+    assert main(["export", str(PAPER), "--format", "urdf", "-o", str(urdf)]) == 0
+    assert _import(urdf, tmp_path / "paper.toml") == 0
+    robot = load_robot(tmp_path / "paper.toml")
+    _, lib = build_model(robot, tmp_path / "gen")
+    monkeypatch.setattr(pinocchio_reference, "available", lambda: False)
+    rows = _pinocchio_rows(verify(robot, lib, samples=2, seed=1, use_mujoco=False))
+    assert rows and all(r.skipped and "hexgen[verify]" in r.skipped for r in rows)
 
 
 def test_foot_offset_override(tmp_path):
