@@ -63,17 +63,25 @@ class MujocoFloatingBase(_MujocoModel):
 
     def inverse_dynamics(self, q, qd, qdd, f, g, omega, domega, accel, body_velocity=(0.0, 0.0, 0.0)):
         """(joint torques, residual wrench [force; moment about CoG]) with body axes = world axes."""
-        mj, m, d = self.mj, self.model, self.data
+        m, d = self.model, self.data
         m.opt.gravity[:] = g
         d.qpos[:3] = (0.0, 0.0, 0.5)
         d.qpos[3:7] = (1.0, 0.0, 0.0, 0.0)
         d.qpos[7:] = q
         d.qvel[:3], d.qvel[3:6], d.qvel[6:] = body_velocity, omega, qd
         d.qacc[:3], d.qacc[3:6], d.qacc[6:] = accel, domega, qdd
-        mj.mj_inverse(m, d)
-        gen = d.qfrc_inverse.copy()
-        for j, sid in enumerate(self.sites):
-            jac = np.zeros((3, m.nv))
-            mj.mj_jacSite(m, d, jac, None, sid)
-            gen -= jac.T @ f[3 * j:3 * j + 3]
+        gen = inverse_with_feet(m, d, self.sites, f)
         return gen[6:], gen[:6]
+
+
+def inverse_with_feet(m, d, sites, f) -> np.ndarray:
+    """mj_inverse's generalised forces at the state in ``d``, less J^T f for the force f[3j:3j+3] (world
+    frame) on each foot site: what the joints and the free joint must still supply."""
+    import mujoco
+    mujoco.mj_inverse(m, d)
+    gen = d.qfrc_inverse.copy()
+    for j, sid in enumerate(sites):
+        jac = np.zeros((3, m.nv))
+        mujoco.mj_jacSite(m, d, jac, None, sid)
+        gen -= jac.T @ f[3 * j:3 * j + 3]
+    return gen

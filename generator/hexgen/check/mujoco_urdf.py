@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..description.model import Robot
+from .mujoco_reference import inverse_with_feet
 
 
 def _massless_with_inertia(link) -> bool:
@@ -66,7 +67,7 @@ class MujocoUrdf:
     def inverse_dynamics(self, Q, QD, QDD, F, g, omega, domega, accel, body_velocity):
         """(tau, wrench [force; moment about the CoG]) as hx_robot_inverse_dynamics defines them: body axes =
         world axes (root orientation identity); ``accel`` is the CoG's, MuJoCo's free joint is at the root origin."""
-        mj, m, d = self.mj, self.model, self.data
+        m, d = self.model, self.data
         m.opt.gravity[:] = g
         c = self.body_com
         w, dw = np.asarray(omega, float), np.asarray(domega, float)
@@ -78,11 +79,6 @@ class MujocoUrdf:
         d.qvel[3:6] = w
         d.qacc[:3] = np.asarray(accel, float) + np.cross(dw, -c) + np.cross(w, np.cross(w, -c))
         d.qacc[3:6] = dw
-        mj.mj_inverse(m, d)
-        gen = d.qfrc_inverse.copy()
-        for j, sid in enumerate(self.sites):
-            jac = np.zeros((3, m.nv))
-            mj.mj_jacSite(m, d, jac, None, sid)
-            gen -= jac.T @ F[3 * j:3 * j + 3]
+        gen = inverse_with_feet(m, d, self.sites, F)
         force, moment = gen[:3], gen[3:6] - np.cross(c, gen[:3])
         return gen[self.dofs], np.concatenate([force, moment])
