@@ -11,6 +11,7 @@ import time
 from pathlib import Path
 
 from . import __version__
+from .cli_simulate import cmd_simulate
 
 
 def _int_in(lo: int, hi: int | None = None):
@@ -146,54 +147,6 @@ def cmd_export(args) -> int:
     return 0
 
 
-def cmd_simulate(args) -> int:
-    if args.animate:
-        os.environ.setdefault("MUJOCO_GL", "osmesa")   # off-screen rendering; must be set before mujoco loads
-    from .description import load_robot
-    from .description.scenario import check_scenario, load_scenario
-    from .simulate import simulate
-    from .simulate.metrics import check_targets, format_summary
-    from .simulate.output import write_run
-    from .simulate.setup import PlanError
-    say = _progress(args.quiet)
-    robot = load_robot(args.config)
-    scenario = load_scenario(args.scenario).with_overrides(terrain=args.terrain, duration=args.duration, seed=args.seed)
-    check_scenario(scenario)
-    out = Path(args.output)
-    if out.exists() and not out.is_dir():
-        from .emit.writer import OutputFolderError
-        raise OutputFolderError(f"-o {out} is a file; pass a folder for the run's log, summary and plots")
-    before = set(os.listdir(out)) if out.is_dir() else None
-    try:
-        result = simulate(robot, scenario, args.plant, out, say=say, quiet=args.quiet,
-                          animate_fps=args.fps if args.animate else 0.0)
-    except PlanError as e:
-        _remove_what_this_run_made(out, before)
-        print(f"hexgen: the plan cannot be followed: {e} (nothing written)", file=sys.stderr)
-        return 4
-    say(f"writing log, summary{'' if args.no_plots else ' and plots'} to {out}")
-    summary = write_run(result, out, make_plots=not args.no_plots)
-    print(f"hexgen simulate: {robot.name}, {args.plant} plant, {scenario.terrain} terrain, seed {scenario.seed}")
-    print(format_summary(result.outcome, result.message, summary["metrics"],
-                         check_targets(summary["metrics"]) if args.plant == "mujoco" else []))
-    print(f"files in {out}: summary.json, log.npz, log.csv" + ("" if args.no_plots else ", *.png")
-          + (", walk.gif" if result.frames else (f" (animation {result.info['animation']})" if args.animate else "")))
-    return 0 if result.outcome == "completed" else 5
-
-
-def _remove_what_this_run_made(out: Path, before: set | None) -> None:
-    """A run stopped before its results: remove the entries it created in ``out`` (the controller it
-    built, the plant's model), and ``out`` itself if the run created it; what was there stays."""
-    import shutil
-    if not out.is_dir():
-        return
-    for name in set(os.listdir(out)) - (before or set()):
-        path = out / name
-        shutil.rmtree(path) if path.is_dir() and not path.is_symlink() else path.unlink()
-    if before is None and not os.listdir(out):
-        out.rmdir()
-
-
 def cmd_firmware(args) -> int:
     from .build import firmware
     from .build.cross import TARGETS
@@ -304,7 +257,7 @@ def main(argv=None) -> int:
     p.add_argument("--animate", action="store_true", help="MuJoCo plant: also write walk.gif (off-screen OSMesa)")
     p.add_argument("--fps", type=_seconds, default=10.0, help="animation frames per simulated second (default 10)")
     p.add_argument("-q", "--quiet", action="store_true")
-    p.set_defaults(func=cmd_simulate)
+    p.set_defaults(func=lambda a: cmd_simulate(a, _progress))
 
     p = sub.add_parser("firmware", help="cross builds for Cortex-M / aarch64 run in QEMU, reports, fuzzing")
     p.add_argument("action", choices=("test", "report", "fuzz"))

@@ -1,0 +1,55 @@
+"""`hexgen simulate`: a closed-loop walk of the generated controller, with its outputs and clean stops."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import sys
+from pathlib import Path
+
+
+def cmd_simulate(args, progress) -> int:
+    if args.animate:
+        os.environ.setdefault("MUJOCO_GL", "osmesa")   # off-screen rendering; must be set before mujoco loads
+    from .description import load_robot
+    from .description.scenario import check_scenario, load_scenario
+    from .simulate import simulate
+    from .simulate.metrics import check_targets, format_summary
+    from .simulate.output import write_run
+    from .simulate.setup import PlanError
+    say = progress(args.quiet)
+    robot = load_robot(args.config)
+    scenario = load_scenario(args.scenario).with_overrides(terrain=args.terrain, duration=args.duration, seed=args.seed)
+    check_scenario(scenario)
+    out = Path(args.output)
+    if out.exists() and not out.is_dir():
+        from .emit.writer import OutputFolderError
+        raise OutputFolderError(f"-o {out} is a file; pass a folder for the run's log, summary and plots")
+    before = set(os.listdir(out)) if out.is_dir() else None
+    try:
+        result = simulate(robot, scenario, args.plant, out, say=say, quiet=args.quiet,
+                          animate_fps=args.fps if args.animate else 0.0)
+    except PlanError as e:
+        _remove_what_this_run_made(out, before)
+        print(f"hexgen: the plan cannot be followed: {e} (nothing written)", file=sys.stderr)
+        return 4
+    say(f"writing log, summary{'' if args.no_plots else ' and plots'} to {out}")
+    summary = write_run(result, out, make_plots=not args.no_plots)
+    print(f"hexgen simulate: {robot.name}, {args.plant} plant, {scenario.terrain} terrain, seed {scenario.seed}")
+    print(format_summary(result.outcome, result.message, summary["metrics"],
+                         check_targets(summary["metrics"]) if args.plant == "mujoco" else []))
+    print(f"files in {out}: summary.json, log.npz, log.csv" + ("" if args.no_plots else ", *.png")
+          + (", walk.gif" if result.frames else (f" (animation {result.info['animation']})" if args.animate else "")))
+    return 0 if result.outcome == "completed" else 5
+
+
+def _remove_what_this_run_made(out: Path, before: set | None) -> None:
+    """A run stopped before its results: remove the entries it created in ``out`` (the controller it
+    built, the plant's model), and ``out`` itself if the run created it; what was there stays."""
+    if not out.is_dir():
+        return
+    for name in set(os.listdir(out)) - (before or set()):
+        path = out / name
+        shutil.rmtree(path) if path.is_dir() and not path.is_symlink() else path.unlink()
+    if before is None and not os.listdir(out):
+        out.rmdir()
