@@ -96,11 +96,10 @@ def build_vectors(robot: Robot, host_lib, per_leg: int = 2, robot_cases: int = 6
                 call("hx_leg_forward_dynamics", q, qd, tau_free, g, zero)[0])
             add("forward_dynamics_loaded", j, np.r_[q, qd, tau, g, f], ref.forward_dynamics(q, qd, tau, g, f),
                 call("hx_leg_forward_dynamics", q, qd, tau, g, f)[0], kind="loaded")
-            if host_lib.call("hx_leg_ik", j, ref.fk(q))[0] != 7:
-                p = r32(ref.fk(q))
-                status, (q_ik,) = host_lib.call("hx_leg_ik", j, p)
-                if status == 0:   # IK's branch: compare the joint angles that reach p (FK(IK(p)) = p below)
-                    add("ik", j, p, p, host_lib.call("hx_leg_fk", j, q_ik)[1][0])
+            p = r32(ref.fk(q))
+            status, (q_ik,) = host_lib.call("hx_leg_ik", j, p)
+            if status == 0:   # IK's branch: compare the joint angles that reach p (FK(IK(p)) = p below)
+                add("ik", j, p, p, host_lib.call("hx_leg_fk", j, q_ik)[1][0])
             model = np.r_[ref.fk(q), ref.jacobian(q).reshape(-1), jd, M.reshape(-1), h]
             add("leg_model", j, np.r_[q, qd, g], model, call("hx_leg_model", q, qd, g)[0])
             add("leg_kinematics", j, np.r_[q, qd], model[:3 + 3 * n + 3], call("hx_leg_kinematics", q, qd)[0])

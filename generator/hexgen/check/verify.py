@@ -113,8 +113,6 @@ def _identities(robot, lib, samples, seed):
     }
     zero3 = np.zeros(3)
     for j, leg in enumerate(robot.legs):
-        # per leg: legs of different models may differ in whether their structure has the analytic IK
-        has_ik = lib.call("hx_leg_ik", j, lib.leg_fk(j, np.zeros(n)))[0] != 7
         for _ in range(samples):
             q, qd, qdd, g, f = st.leg(leg)
             M = lib.leg_mass_matrix(j, q)
@@ -125,9 +123,8 @@ def _identities(robot, lib, samples, seed):
             tau = lib.leg_inverse_dynamics(j, q, qd, qdd, g, f)
             acc["id_split"].add(tau, M @ qdd + H - J.T @ f)
             acc["fd_id"].add(lib.leg_forward_dynamics(j, q, qd, tau, g, f), qdd)
-            if has_ik:
-                p = lib.leg_fk(j, q)
-                acc["ik"].add(lib.leg_fk(j, lib.leg_ik(j, p)), p)
+            p = lib.leg_fk(j, q)   # every leg has an IK: analytic, or the generated Newton
+            acc["ik"].add(lib.leg_fk(j, lib.leg_ik(j, p)), p)
             h = 1e-6
             jfd = np.column_stack([(lib.leg_fk(j, q + h * e) - lib.leg_fk(j, q - h * e)) / (2 * h) for e in np.eye(n)])
             acc["jac_fd"].add(J, jfd)
@@ -151,11 +148,7 @@ def _identities(robot, lib, samples, seed):
         legs = np.concatenate([lib.leg_inverse_dynamics(j, Q[j * n:(j + 1) * n], QD[j * n:(j + 1) * n], QDD[j * n:(j + 1) * n], g,
                                                         F[3 * j:3 * j + 3]) for j in range(robot.num_legs)])
         acc["robot_legs"].add(tau, legs)
-    out = [a.r for a in acc.values()]
-    if not has_ik:
-        out = [r for r in out if r.check != "ik"] + [CheckResult("ik", "FK(IK(p)) = p", 0, 0, 0, ROUND_OFF,
-                                                                   skipped="no analytic IK for this leg structure")]
-    return out
+    return [a.r for a in acc.values()]
 
 
 def _gravity_torque_scale(leg) -> float:
