@@ -42,7 +42,7 @@ TARGETS = {"leg_inverse_dynamics": 8.0, "leg_mass_matrix": 8.0, "leg_forward_dyn
 G = np.array([0.0, 0.0, -9.81])
 
 
-def leg_model(ref: PinocchioRobot, robot):
+def leg_model(robot):
     """Leg 0 alone, from the original URDF: the file with the other legs' subtrees cut off, parsed by
     Pinocchio (for a fixed base that is exact; buildReducedModel would do the same but fails on URDFs
     where a link and a joint share a name, e.g. ANYmal C's LF_HAA)."""
@@ -149,7 +149,7 @@ def measure(name: str, n_states: int, repeats: int, folder: Path) -> dict:
     build_host(gen, folder / "lib", opt="-O3 -march=native -ffp-contract=fast")
     ref = PinocchioRobot(robot)
     ref.free.gravity.linear = G
-    reduced, cols = leg_model(ref, robot)
+    reduced, cols = leg_model(robot)
     legs, robots = states(robot, ref, reduced, cols, n_states, max(100, n_states // 4))
     with open(folder / "states.bin", "wb") as fh:
         np.array([len(legs), len(robots)], dtype=np.int32).tofile(fh)

@@ -26,7 +26,7 @@ class MujocoUrdf:
     def __init__(self, robot: Robot):
         import mujoco
         from lxml import etree
-        self.mj, self.robot = mujoco, robot
+        self.robot = robot
         root = etree.fromstring(open(robot.urdf.file, "rb").read())
         for tag in ("visual", "collision"):
             for el in root.findall(f".//{tag}"):
@@ -53,7 +53,6 @@ class MujocoUrdf:
         self.data = mujoco.MjData(self.model)
         root_id = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, robot.urdf.base_link)
         self.body_com = np.array(self.model.body_ipos[root_id])
-        self.body_quat = np.array(self.model.body_iquat[root_id])
         self.sites = [mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SITE, f"hexgen_foot_{leg.name}") for leg in robot.legs]
         self.qpos, self.dofs = [], []
         for leg in robot.legs:

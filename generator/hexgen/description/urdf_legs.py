@@ -148,13 +148,17 @@ def _leg_names(urdf: UrdfRobot, limbs) -> list[str]:
     names = []
     for i, limb in enumerate(limbs):
         prefix = _common_prefix([j.name for j in limb]) if len(limb) > 1 else re.split(r"[_\W]", limb[0].name)[0]
-        name = re.sub(r"[^A-Za-z0-9_]", "_", prefix).strip("_")[:48]
-        if not re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", name or "-"):
-            name = f"leg{i}"
-        names.append(name)
+        names.append(identifier(prefix) or f"leg{i}")
     if len({n.upper() for n in names}) != len(names):
         names = [f"leg{i}" for i in range(len(limbs))]
     return names
+
+
+def identifier(text: str) -> str:
+    """``text`` as a description name (ASCII letters, digits and '_', starting with a letter, at most
+    48: the loader's rule), other characters replaced by '_'; '' when no such name is left."""
+    name = re.sub(r"[^A-Za-z0-9_]", "_", text).strip("_")[:48]
+    return name if re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", name) else ""
 
 
 def _common_prefix(words: list[str]) -> str:

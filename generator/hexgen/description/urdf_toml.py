@@ -12,7 +12,7 @@ import math
 import os
 from pathlib import Path
 
-from .urdf_legs import LegChain, LegLayout
+from .urdf_legs import LegChain, LegLayout, identifier
 from .urdf_mdh import LegMdh
 from .urdf_read import UrdfJoint, UrdfRobot
 
@@ -84,22 +84,20 @@ def description_text(urdf: UrdfRobot, layout: LegLayout, body_origin, legs: tupl
 
 
 def _robot_name(urdf: UrdfRobot) -> str:
-    import re
-    name = re.sub(r"[^A-Za-z0-9_]", "_", urdf.name).strip("_")[:48]
-    return name if re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", name or "-") else "robot_" + name[:40] if name else "robot"
+    return identifier(urdf.name) or identifier("robot_" + urdf.name) or "robot"
 
 
 def _share_models(chains: tuple[LegChain, ...], legs: tuple[LegMdh, ...]) -> dict:
     """Legs whose model text (all but the mount) is identical share one model; mirrored legs differ."""
     groups: dict[str, tuple] = {}
+    by_key: dict[str, str] = {}          # model values -> the name of the model that has them
     for chain, mdh in zip(chains, legs):
         key = _model_key(chain, mdh)
-        for name, (c, m, users) in groups.items():
-            if _model_key(c, m) == key:
-                users.append(chain.name)
-                break
+        if key in by_key:
+            groups[by_key[key]][2].append(chain.name)
         else:
-            groups[f"{chain.name}_leg"] = (chain, mdh, [chain.name])
+            by_key[key] = f"{chain.name}_leg"
+            groups[by_key[key]] = (chain, mdh, [chain.name])
     if len(groups) == 1:
         (only,) = groups.values()
         return {"leg": only}
@@ -130,12 +128,10 @@ def _model_text(name: str, chain: LegChain, mdh: LegMdh, users) -> list[str]:
 
 def _short_names(chain: LegChain) -> list[str]:
     """Joint names without the leg's prefix (FR_hip_joint -> hip_joint), so mirrored legs can share a model."""
-    import re
     out = []
     for k, j in enumerate(chain.joints):
-        name = j.name[len(chain.name):] if j.name.startswith(chain.name) else j.name
-        name = re.sub(r"[^A-Za-z0-9_]", "_", name).strip("_")[:48]
-        if not re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", name or "-") or name in out:
+        name = identifier(j.name[len(chain.name):] if j.name.startswith(chain.name) else j.name)
+        if not name or name in out:
             name = f"joint{k + 1}"
         out.append(name)
     return out
