@@ -37,6 +37,7 @@ from hexgen.description import load_robot  # noqa: E402
 from hexgen.emit.generate import generate  # noqa: E402
 from hexgen.emit.writer import write_tree  # noqa: E402
 from hexgen.export import robot_to_mjcf, robot_to_urdf  # noqa: E402
+from pinocchio_cxx import compile_flags, link_flags  # noqa: E402
 from results_file import merge  # noqa: E402
 
 BUILD = ROOT / "build" / "bench_dynamics"
@@ -142,22 +143,13 @@ def main() -> int:
         np.array(legs, dtype=np.float64).tofile(fh)
         np.array(robots, dtype=np.float64).tofile(fh)
         perm.tofile(fh)
-    import pinocchio as pinmod
-    cmeel = Path(pinmod.__file__).resolve()
-    while cmeel.name != "cmeel.prefix":       # pin's wheel keeps its C++ headers and libraries there
-        cmeel = cmeel.parent
     mj = Path(mujoco.__file__).parent
     mjlib = next(mj.glob("libmujoco.so*"))
     exe = BUILD / "dynamics_bench"
     print("compiling the C++ harness (Pinocchio templates take a minute) ...", file=sys.stderr)
-    # Pinocchio is compiled header-only here, with the same -O3 -march=native as everything else (its
-    # own CMake config adds these Boost.MPL limits)
-    pin_defs = ["-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30", "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
-                "-DBOOST_FUSION_INVOKE_MAX_ARITY=12"]
-    subprocess.run(["g++", "-std=c++17", "-O3", "-march=native", "-ffp-contract=fast", "-DNDEBUG", "-w", *pin_defs, f"-I{gen}", f"-I{cmeel / 'include'}",
-                    f"-I{cmeel / 'include' / 'eigen3'}", f"-I{mj / 'include'}", str(ROOT / "benchmarks" / "dynamics_bench.cpp"),
-                    str(BUILD / "lib" / "libhexgen.a"), f"-L{cmeel / 'lib'}", "-lpinocchio_default", "-lboost_serialization",
-                    str(mjlib), f"-Wl,-rpath,{cmeel / 'lib'}", f"-Wl,-rpath,{mj}", "-lm", "-o", str(exe)], check=True)
+    subprocess.run([*compile_flags(), f"-I{gen}", f"-I{mj / 'include'}", str(ROOT / "benchmarks" / "dynamics_bench.cpp"),
+                    str(BUILD / "lib" / "libhexgen.a"), *link_flags(), str(mjlib), f"-Wl,-rpath,{mj}", "-lm", "-o", str(exe)],
+                   check=True)
     print("timing ...", file=sys.stderr)
     proc = subprocess.run([str(exe), str(BUILD / "states.bin"), str(BUILD / "pin_leg.txt"), str(BUILD / "pin_robot.txt"),
                            str(BUILD / "leg.xml"), str(BUILD / "robot.xml"), str(args.repeats)],

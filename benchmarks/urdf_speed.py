@@ -28,6 +28,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "generator"))
 sys.path.insert(0, str(ROOT / "tests"))
+sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from hexgen.build.host import build_host  # noqa: E402
 from hexgen.check.pinocchio_reference import PinocchioRobot  # noqa: E402
@@ -35,6 +36,7 @@ from hexgen.description.loader import load_robot_text  # noqa: E402
 from hexgen.description.urdf_import import import_urdf  # noqa: E402
 from hexgen.emit.generate import generate  # noqa: E402
 from hexgen.emit.writer import write_tree  # noqa: E402
+from pinocchio_cxx import compile_flags, link_flags  # noqa: E402
 from test_urdf_import import REAL_ROBOTS, robots_folder  # noqa: E402
 
 DEFAULT = ("a1", "solo12", "anymal_b", "hyq")
@@ -126,16 +128,8 @@ def states(robot, ref: PinocchioRobot, reduced, cols, n_leg: int, n_rob: int, se
 
 
 def harness(gen: Path, lib: Path, out: Path) -> Path:
-    import pinocchio
-    cmeel = Path(pinocchio.__file__).resolve()
-    while cmeel.name != "cmeel.prefix":
-        cmeel = cmeel.parent
-    defs = ["-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30", "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
-            "-DBOOST_FUSION_INVOKE_MAX_ARITY=12"]
-    subprocess.run(["g++", "-std=c++17", "-O3", "-march=native", "-ffp-contract=fast", "-DNDEBUG", "-w", *defs, f"-I{gen}",
-                    f"-I{cmeel / 'include'}", f"-I{cmeel / 'include' / 'eigen3'}", str(ROOT / "benchmarks" / "urdf_bench.cpp"),
-                    str(lib / "libhexgen.a"), f"-L{cmeel / 'lib'}", "-lpinocchio_default", "-lboost_serialization",
-                    f"-Wl,-rpath,{cmeel / 'lib'}", "-lm", "-o", str(out)], check=True)
+    subprocess.run([*compile_flags(), f"-I{gen}", str(ROOT / "benchmarks" / "urdf_bench.cpp"), str(lib / "libhexgen.a"),
+                    *link_flags(), "-lm", "-o", str(out)], check=True)
     return out
 
 
