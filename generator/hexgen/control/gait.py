@@ -15,11 +15,11 @@ from dataclasses import dataclass
 @dataclass(frozen=True)
 class Phase:
     index: int
-    kind: str                  # "six" (load transfer) or "swing"
+    kind: str                  # "six" (tripod load transfer), "swing"; phase tables: "unload", "load", "support"
     t0: float
     t1: float
     support: tuple[int, ...]   # legs on the ground
-    leaving: tuple[int, ...]   # six: the tripod whose load goes to zero (fixed feet); swing: ()
+    leaving: tuple[int, ...]   # the fixed feet: six/unload: whose load goes to zero; load: whose load grows
     swinging: tuple[int, ...]  # swing: legs in the air; six: ()
 
     @property
@@ -50,6 +50,7 @@ class GaitSchedule:
             phases.append(Phase(2 * k + 1, "swing", t + six, t + step, stance, (), lifting))
         self.phases = tuple(phases)
         self.step = step
+        self.knots = [k * step for k in range(2 * cycles + 1)]   # body height blends between step boundaries
 
     def phase_at(self, t: float) -> Phase:
         k = min(max(int(t / self.step * 2) - 1, 0), len(self.phases) - 1)   # close guess, then walk

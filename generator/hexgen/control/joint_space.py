@@ -3,8 +3,8 @@ model is then used to compute the desired trajectory (positions and velocities) 
 
 For one leg and a planned foot state (x, xd, xdd) in the body frame:
     q   = IK(x)                         (hx_leg_ik, analytic)
-    qd  = J(q)^-1 xd                    (hx_leg_jacobian)
-    qdd = J(q)^-1 (xdd - Jdot(q, qd) qd) (hx_leg_jdot_qd)
+    qd  = J(q)^+ xd                     (hx_leg_jacobian; J^+ = J^-1 for three joints, least-norm rates
+    qdd = J(q)^+ (xdd - Jdot(q, qd) qd)  for redundant legs, as hx_control_step's J^T (J J^T)^-1)
 with a status per leg: "ok", "unreachable" (IK found no solution), "singular" (J's condition number
 above SINGULAR_CONDITION: the velocities would be amplified more than that), "joint limit" (q outside
 the description's range) or "unsupported" (no analytic IK for this leg structure).
@@ -42,10 +42,11 @@ def leg_joint_state(lib, leg: int, x, xd, xdd, lower=None, upper=None):
     if lower is not None and (np.any(q < np.asarray(lower) - 1e-9) or np.any(q > np.asarray(upper) + 1e-9)):
         return q, zero, zero, "joint limit"
     J = lib.leg_jacobian(leg, q)
-    if J.shape[0] != J.shape[1] or np.linalg.cond(J) > SINGULAR_CONDITION:
+    if np.linalg.cond(J) > SINGULAR_CONDITION:
         return q, zero, zero, "singular"
-    qd = np.linalg.solve(J, xd)
-    qdd = np.linalg.solve(J, np.asarray(xdd, float) - lib.leg_jdot_qd(leg, q, qd))
+    J_plus = np.linalg.pinv(J)   # = J^-1 for three joints; the least-norm joint rates for redundant legs
+    qd = J_plus @ np.asarray(xd, float)
+    qdd = J_plus @ (np.asarray(xdd, float) - lib.leg_jdot_qd(leg, q, qd))
     return q, qd, qdd, "ok"
 
 

@@ -1,9 +1,10 @@
 """The operational-space plan: body path, footholds and swing-foot trajectories, sampled at any time.
 
 Body: a straight line from start to end in the ground plane with a minimum-jerk profile over the whole
-run (zero velocity and acceleration at both ends); its height follows the terrain as the mean foothold
-height plus the configured body height, blended with minimum jerk between step boundaries. The body
-stays level with yaw 0.
+run (zero velocity and acceleration at both ends), plus, for the phase-table gaits, the sway that keeps
+CoG and ZMP inside the support polygon (control/stability.py); its height follows the terrain as the
+mean foothold height plus the configured body height, blended with minimum jerk between step
+boundaries. The body stays level with yaw 0.
 Footholds: where the body will be halfway through the foot's coming stance, plus the foot's nominal
 offset (its standing position in the body frame), at the terrain height (+ the foot radius: positions
 are those of the foot sphere's centre). Swing: a cycloid from foothold to foothold with the step
@@ -18,6 +19,7 @@ from typing import Callable
 import numpy as np
 
 from .gait import GaitSchedule, Phase
+from .stability import convex_hull, loaded_legs, margin, plan_sway, zmp
 from .trajectory import cycloid, min_jerk, quintic_blend
 
 
@@ -42,7 +44,8 @@ class Reference:
 
 class Plan:
     def __init__(self, schedule: GaitSchedule, start, end, body_height: float, step_height: float,
-                 nominal: np.ndarray, height: Callable[[float, float], float], foot_radius: float):
+                 nominal: np.ndarray, height: Callable[[float, float], float], foot_radius: float,
+                 sway_margin: float | None = None, gravity: float = 9.81, com_offset=None):
         self.schedule = schedule
         self.start = np.array([start[0], start[1]], dtype=float)
         self.end = np.array([end[0], end[1]], dtype=float)
@@ -54,19 +57,52 @@ class Plan:
         # per leg: stance intervals and their footholds (world, sphere centre)
         self.stances = [schedule.stance_intervals(j) for j in range(self.num_legs)]
         self.footholds = [[self._foothold(j, t0, t1) for (t0, t1) in self.stances[j]] for j in range(self.num_legs)]
-        step = schedule.step
-        self.knots = [k * step for k in range(int(round(self.duration / step)) + 1)]
+        self.knots = list(schedule.knots)
         self.knot_z = [body_height + float(np.mean([self._holding(j, t)[2] for j in range(self.num_legs)]))
                        for t in self.knots]
+        self.gravity = gravity
+        # whole-robot CoG minus the platform's, body frame, from the feet in the body frame (None: legs massless)
+        self.com_offset = com_offset
+        self.sway = None
+        if sway_margin is not None:
+            self.sway = plan_sway(schedule.phases, self._centre, lambda j, t: self._holding(j, t)[:2], sway_margin,
+                                  body_height, gravity)
+
+    def _legs_offset(self, t: float, body_xy) -> np.ndarray:
+        if self.com_offset is None:
+            return np.zeros(2)
+        z = self.body(t)[0][2]
+        feet = np.array([self.foot(j, t)[0] for j in range(self.num_legs)]) - np.array([body_xy[0], body_xy[1], z])
+        return np.asarray(self.com_offset(feet.reshape(-1)), float)[:2]
+
+    def _centre(self, t: float, d):
+        """(whole-robot CoG xy without the sway d itself, with the legs placed as under sway d; body acceleration)."""
+        p, _, a = self.nominal_xy(t)
+        return p + self._legs_offset(t, p + d), np.append(a, 0.0)
 
     def body_xy(self, t: float):
+        p, v, a = self.nominal_xy(t)
+        if self.sway is not None:
+            d, dd, ddd = self.sway(t)
+            p, v, a = p + d, v + dd, a + ddd
+        return p, v, a
+
+    def stability(self, t: float) -> tuple[float, float]:
+        """(CoG margin, ZMP margin) in m of the planned whole-robot CoG at t against the polygon of its loaded feet."""
+        phase = self.schedule.phase_at(t)
+        hull = convex_hull([self._holding(j, t)[:2] for j in loaded_legs(phase)])
+        p, _, a = self.body(t)
+        c = p[:2] + self._legs_offset(t, p)
+        return margin(c, hull), margin(zmp(c, a, self.body_height, self.gravity), hull)
+
+    def nominal_xy(self, t: float):
         s, ds, dds = min_jerk(t / self.duration)
         d = self.end - self.start
         T = self.duration
         return self.start + d * s, d * ds / T, d * dds / (T * T)
 
     def _foothold(self, leg: int, t0: float, t1: float) -> np.ndarray:
-        xy = self.body_xy(0.0 if t0 == 0.0 else 0.5 * (t0 + t1))[0] + self.nominal[leg]
+        xy = self.nominal_xy(0.0 if t0 == 0.0 else 0.5 * (t0 + t1))[0] + self.nominal[leg]
         return np.array([xy[0], xy[1], self.height(xy[0], xy[1]) + self.foot_radius])
 
     def _holding(self, leg: int, t: float) -> np.ndarray:

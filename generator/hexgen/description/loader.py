@@ -262,7 +262,7 @@ def _exact_atan2_deg(y: Fraction, x: Fraction) -> Angle:
 def _leg_model(rd: _Reader, key: str, value) -> LegModel:
     field = f"leg_models.{key}"
     rd.string(key, field)
-    t = rd.table(value, field, ("joints", "contact"), ("ik_knee",))
+    t = rd.table(value, field, ("joints", "contact"), ("ik_knee", "ik_hip"))
     joints_t = t["joints"]
     if not isinstance(joints_t, list) or not joints_t:
         rd.fail(f"{field}.joints", "expected at least one [[...joints]] entry", f"add [[{field}.joints]] tables, one per revolute joint")
@@ -304,7 +304,13 @@ def _leg_model(rd: _Reader, key: str, value) -> LegModel:
     cf = f"{field}.contact"
     contact = MdhRow(rd.angle(ct["gamma"], f"{cf}.gamma"), rd.quantity(ct["b"], f"{cf}.b", "length"), rd.angle(ct["alpha"], f"{cf}.alpha"),
                      rd.quantity(ct["d"], f"{cf}.d", "length"), rd.angle(ct["theta"], f"{cf}.theta"), rd.quantity(ct["r"], f"{cf}.r", "length"))
-    knee = t.get("ik_knee", 1)
-    if knee not in (1, -1) or isinstance(knee, bool):
-        rd.fail(f"{field}.ik_knee", f"expected +1 or -1, got {knee!r}", "write ik_knee = 1 (knee up) or ik_knee = -1 (knee down)")
-    return LegModel(key, tuple(joints), contact, knee)
+    branches = []
+    for name, meaning in (("ik_knee", "1 (knee up) or -1 (knee down)"), ("ik_hip", "1 (foot in front of the hip axis) or -1")):
+        v = t.get(name, 1)
+        if v == "auto":
+            v = 0
+        elif v not in (1, -1) or isinstance(v, bool):
+            rd.fail(f"{field}.{name}", f"expected +1, -1 or \"auto\", got {v!r}",
+                    f"write {name} = {meaning}, or \"auto\" (the branch of the stand posture)")
+        branches.append(v)
+    return LegModel(key, tuple(joints), contact, branches[0], branches[1])

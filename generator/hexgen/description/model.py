@@ -71,12 +71,15 @@ class Joint:
 class LegModel:
     """The structure shared by identical legs: joints, links and the fixed contact-point row.
 
-    ``ik_knee`` (+1 or -1) picks the elbow branch of the analytic inverse kinematics.
+    ``ik_knee`` (+1 or -1) picks the elbow branch of the analytic inverse kinematics, ``ik_hip`` (+1 or -1)
+    the side of the first joint's axis the foot is on; 0 ("auto"): the branch that returns the stand
+    posture for its own foot position (symbolic/ik.py).
     """
     name: str
     joints: tuple[Joint, ...]
     contact: MdhRow
     ik_knee: int
+    ik_hip: int = 1
 
     @property
     def dof(self) -> int:

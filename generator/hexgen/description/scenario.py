@@ -13,6 +13,7 @@ from pathlib import Path
 
 from .errors import DescriptionError
 from .loader import _Reader, read_text_file
+from .scenario_gait import read_gait, read_stand
 
 TERRAINS = ("flat", "uneven", "steps")
 TRANSFERS = ("cosine", "linear")
@@ -26,7 +27,7 @@ class Scenario:
     end: tuple[float, float]              # body CoG end (m); the paper's case lies on Y = 3X
     duration: float                       # s; the whole crawl, zero velocity at both ends
     cycles: int                           # gait cycles (each: two steps, one per tripod)
-    six_support_fraction: float           # share of every step spent on six feet (load transfer)
+    six_support_fraction: float           # gait.transfer_fraction: share of every step / slot with all feet down
     transfer: str                         # s(t) shape: "cosine" or "linear"
     step_height: float                    # m, cycloid apex above the higher of the two footholds
     body_height: float                    # m, CoG above the mean height of the footholds
@@ -47,6 +48,11 @@ class Scenario:
     mass_mismatch: float                  # relative error of the plant's link and body masses (model plant)
     length_mismatch: float                # relative error of the plant's link lengths (model plant)
     max_tilt: float                       # rad, the run stops as "fallen" beyond this body tilt
+    gait: str = "tripod"                  # tripod, wave, ripple, crawl or custom (scenario_gait.py)
+    duty_factor: float | None = None      # custom gaits: share of the cycle on the ground
+    phases: tuple = ()                    # custom gaits: ((leg name, lift fraction), ...)
+    stability_margin: float = 0.0         # m, least planned CoG / ZMP distance inside the support polygon
+    stand: tuple = ()                     # (("LEG.JOINT" pattern, rad), ...) standing posture overrides
 
     @property
     def kp_kv(self) -> tuple[float, float, float, float]:
@@ -60,8 +66,9 @@ class Scenario:
 
 _SECTIONS = {
     "path": (("start", "end"), ()),
-    "gait": (("duration", "cycles"), ("six_support_fraction", "transfer", "step_height")),
-    "body": (("height",), ()),
+    "gait": (("duration", "cycles"), ("six_support_fraction", "transfer", "step_height", "kind", "transfer_fraction",
+                                      "duty_factor", "phases", "stability_margin")),
+    "body": (("height",), ("stand",)),
     "control": (("rate", "natural_frequency", "damping_ratio"), ("stance_natural_frequency",)),
     "force_distribution": (("mu",), ("pyramid_sides", "f_min")),
     "terrain": (("kind",), ("amplitude", "wavelength", "seed")),
@@ -115,7 +122,7 @@ def load_scenario(path: str | Path) -> Scenario:
     sc = Scenario(
         source=str(path), start=point("start"), end=point("end"),
         duration=f("gait", "duration", "time", positive=True), cycles=number("gait", "cycles", 2, 1, 100, integer=True),
-        six_support_fraction=number("gait", "six_support_fraction", 0.25, 0.05, 0.95),
+        **read_gait(rd, t["gait"], number), stand=read_stand(rd, t["body"]),
         transfer=choice("gait", "transfer", TRANSFERS, "cosine"),
         step_height=f("gait", "step_height", "length", 0.05, nonnegative=True),
         body_height=f("body", "height", "length", positive=True),
@@ -183,6 +190,6 @@ def check_scenario(sc: Scenario) -> None:
             fail(f"control.{key}", f"{w:g} rad/s is too fast for a {sc.control_rate:g} Hz loop",
                  f"keep omega_n below {0.2 * nyquist:.0f} rad/s (a fifth of the loop's Nyquist frequency)")
     step = sc.duration / (2 * sc.cycles)
-    if step * (1 - sc.six_support_fraction) < 5 * period:
+    if sc.gait == "tripod" and step * (1 - sc.six_support_fraction) < 5 * period:   # other gaits: setup.make_schedule
         fail("gait.duration", f"a swing of {step * (1 - sc.six_support_fraction):g} s is too short",
              "give each step at least a few control periods: longer duration or fewer cycles")

@@ -110,7 +110,9 @@ def _model_key(chain: LegChain, mdh: LegMdh) -> str:
 
 
 def _model_text(name: str, chain: LegChain, mdh: LegMdh, users) -> list[str]:
-    out = [f"# leg model of {', '.join(users)}" if users else "#", f"[leg_models.{name}]", "ik_knee = 1"]
+    out = [f"# leg model of {', '.join(users)}" if users else "#", f"[leg_models.{name}]",
+           'ik_knee = "auto"   # analytic IK branches: the ones that return the stand posture',
+           'ik_hip = "auto"']
     short = _short_names(chain)
     for k, (joint, row, link, body) in enumerate(zip(chain.joints, mdh.rows, mdh.links, chain.bodies)):
         out += ["", f"[[leg_models.{name}.joints]]", f"name = {_q(short[k])}   # URDF joint {joint.name} ({joint.type})"]

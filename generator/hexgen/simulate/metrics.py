@@ -61,9 +61,15 @@ def compute_metrics(log: dict, info: dict, settle: float = SETTLE) -> dict:
     tau_max = np.array(info["tau_max"])
     peak = np.abs(log["tau"]).max(axis=0)
     stance = _stance_samples(log, info, settle)
+    planned_rel = log["body_p_d"][:, :2] - start
+    lateral = cross - (planned_rel[:, 0] * direction[1] - planned_rel[:, 1] * direction[0])
     m = {
         "samples": int(len(t)),
         "path_cross_track_m": _stats(cross),
+        "path_cross_track_vs_plan_m": _stats(lateral),
+        "stability_margin_planned_min_m": info.get("planned_stability_margin_m"),
+        "stability_margin_required_m": info.get("stability_margin_required_m"),
+        "stability_margin_measured_min_m": float(np.min(log["stability_meas"])) if "stability_meas" in log else None,
         "body_position_error_m": _stats(body_err),
         "final_position_error_m": float(body_err[-1]),
         "body_tilt_max_deg": float(tilt.max()),
@@ -81,7 +87,10 @@ def compute_metrics(log: dict, info: dict, settle: float = SETTLE) -> dict:
                                        "ctypes overhead); the C step alone: benchmarks/control_bench"},
         "real_time_factor": float(info["simulated_seconds"] / max(info["wall_seconds"], 1e-9)),
     }
-    planned_margin = [log["cone_margin"][idx, j].min() for j, runs in enumerate(stance) for idx in runs]
+    # over feet the plan loads with at least MIN_LOAD: a foot fixed at zero (unloaded, or starting to load) sits
+    # on the cone's apex, where the margin is 0 whatever the friction
+    planned_margin = [log["cone_margin"][idx, j][log["f_plan"][idx, j, 2] >= MIN_LOAD].min() for j, runs in enumerate(stance)
+                      for idx in runs if np.any(log["f_plan"][idx, j, 2] >= MIN_LOAD)]
     m["planned_cone_margin_min_N"] = float(min(planned_margin)) if planned_margin else None
     measured = not np.all(np.isnan(log["f_meas"]))
     if not measured:
@@ -122,11 +131,15 @@ def compute_metrics(log: dict, info: dict, settle: float = SETTLE) -> dict:
     return m
 
 
-TARGETS = {   # issue #4 figures for the MuJoCo plant: (metric, how to read it, limit)
-    "path_cross_track_m.rms": ("body path within 1 cm RMS of Y = 3X", 0.01),
-    "foot_slip_max_m": ("no support foot slips more than 2 mm during a stance", 0.002),
-    "peak_torque_over_limit": ("joint torques within the configured limits", 1.0),
-    "vertical_force_error_rel_rms": ("planned and measured vertical contact forces within 10 % RMS", 0.10),
+TARGETS = {   # issues #4 and #14, for the MuJoCo plant: metric -> (what, limit, "max" or "min")
+    "path_cross_track_vs_plan_m.rms": ("body path within 1 cm RMS across the planned path (the line, plus any sway)",
+                                       0.01, "max"),
+    "foot_slip_max_m": ("no support foot slips more than 2 mm during a stance", 0.002, "max"),
+    "peak_torque_over_limit": ("joint torques within the configured limits", 1.0, "max"),
+    "vertical_force_error_rel_rms": ("planned and measured vertical contact forces within 10 % RMS", 0.10, "max"),
+    "stability_margin_slack_m": ("planned CoG and ZMP never closer to the support polygon's edge than "
+                                 "gait.stability_margin", 0.0, "min"),
+    "real_time_factor": ("the MuJoCo loop runs at least as fast as real time", 1.0, "min"),
 }
 
 
@@ -139,10 +152,12 @@ def _get(m: dict, dotted: str):
 
 def check_targets(m: dict) -> list[dict]:
     rows = []
-    for key, (what, limit) in TARGETS.items():
-        v = _get(m, key)
-        rows.append({"metric": key, "target": what, "limit": limit, "value": v,
-                     "met": None if v is None else bool(v <= limit)})
+    planned, required = m.get("stability_margin_planned_min_m"), m.get("stability_margin_required_m")
+    slack = None if not planned or required is None else min(planned["cog"], planned["zmp"]) - required
+    for key, (what, limit, sense) in TARGETS.items():
+        v = slack if key == "stability_margin_slack_m" else _get(m, key)
+        met = None if v is None else bool(v <= limit if sense == "max" else v >= limit - 1e-9)
+        rows.append({"metric": key, "target": what, "limit": limit, "sense": sense, "value": v, "met": met})
     return rows
 
 
@@ -153,7 +168,8 @@ def format_summary(outcome: str, message: str, m: dict, targets: list[dict]) -> 
     if m.get("samples", 0) == 0:
         return "\n".join(lines)
     lines += [
-        f"  body path: cross-track RMS {mm(m['path_cross_track_m']['rms'])}, max {mm(m['path_cross_track_m']['max'])}; "
+        f"  body path: cross-track RMS {mm(m['path_cross_track_vs_plan_m']['rms'])} from the planned path "
+        f"({mm(m['path_cross_track_m']['rms'])} from the straight line), max {mm(m['path_cross_track_vs_plan_m']['max'])}; "
         f"vs plan RMS {mm(m['body_position_error_m']['rms'])}, final {mm(m['final_position_error_m'])}; "
         f"max tilt {m['body_tilt_max_deg']:.2f} deg",
         f"  joint error: RMS {math.degrees(m['joint_error_rad']['rms']):.3f} deg, max {math.degrees(m['joint_error_rad']['max']):.3f} deg",
@@ -165,11 +181,16 @@ def format_summary(outcome: str, message: str, m: dict, targets: list[dict]) -> 
         "  friction margin min (loaded feet): " + ("n/a" if m["friction_margin_min_N"] is None else
                                      f"{m['friction_margin_min_N']:.2f} N ({100 * m['friction_margin_min_ratio']:.0f} % of mu f_z)")
         + f"; planned {m['planned_cone_margin_min_N']:.2f} N",
+        "  static stability (CoG / ZMP inside the loaded feet's polygon): planned min "
+        + ("n/a" if not m.get("stability_margin_planned_min_m") else
+           f"{mm(m['stability_margin_planned_min_m']['cog'])} / {mm(m['stability_margin_planned_min_m']['zmp'])}")
+        + f" (required {mm(m.get('stability_margin_required_m'))}), measured CoG min {mm(m.get('stability_margin_measured_min_m'))}",
         f"  controller step (ctypes call): median {m['controller_step_us']['median']:.1f} us, p99 {m['controller_step_us']['p99']:.1f} us; "
         f"real-time factor {m['real_time_factor']:.2f}",
         f"  status counts: control {m['control_status_counts']}, force distribution {m['fdp_status_counts']}",
     ]
     for row in targets:
         mark = "n/a " if row["met"] is None else ("met " if row["met"] else "MISS")
-        lines.append(f"  [{mark}] {row['target']}: {row['value'] if row['value'] is None else round(row['value'], 5)} (limit {row['limit']})")
+        bound = "limit" if row.get("sense", "max") == "max" else "at least"
+        lines.append(f"  [{mark}] {row['target']}: {row['value'] if row['value'] is None else round(row['value'], 5)} ({bound} {row['limit']})")
     return "\n".join(lines)

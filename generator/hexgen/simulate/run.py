@@ -17,8 +17,9 @@ from pathlib import Path
 import numpy as np
 
 from ..control.joint_space import joint_state
-from .plants import ModelPlant, MujocoPlant
-from .setup import build_library, check_reachable, make_plan, mismatched
+from ..control.stability import convex_hull, loaded_legs, margin
+from .plants import ModelPlant, make_mujoco_plant
+from .setup import build_library, check_reachable, check_stability, make_plan, mismatched
 from .terrain import Terrain
 
 FATAL = {1: "null pointer", 3: "non-finite input", 6: "non-finite output", 9: "bad parameter"}
@@ -62,6 +63,8 @@ def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quie
     plan = make_plan(robot, scenario, lib, terrain)
     say("checking that every planned foot position is reachable")
     check_reachable(robot, plan, lib)
+    say("checking the planned CoG and ZMP against the support polygons")
+    stability = check_stability(plan, scenario.stability_margin)   # rows (t, CoG margin, ZMP margin), 10 ms apart
     L, n = robot.num_legs, robot.leg_dof
     N = L * n
     g = float(robot.gravity)
@@ -78,7 +81,7 @@ def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quie
         rng = np.random.default_rng(scenario.seed)
         sim.reset(q0 + rng.uniform(-1, 1, N) * scenario.initial_joint_error, np.zeros(N))
     elif plant == "mujoco":
-        sim = MujocoPlant(robot, terrain, scenario.timestep, scenario.foot_radius)
+        sim = make_mujoco_plant(robot, terrain, scenario.timestep, scenario.foot_radius)
         sim.reset(q0, ref0.body_p)
         folder.mkdir(parents=True, exist_ok=True)
         (folder / "robot.xml").write_text(sim.xml)
@@ -101,8 +104,8 @@ def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quie
     kp_sw, kv_sw, kp_st, kv_st = scenario.kp_kv
     servo = plant == "mujoco"   # the model plant imposes the platform motion: legs are controlled on their own
     steps = int(round(scenario.duration / period))
-    names = ("t", "q", "qd", "q_d", "qd_d", "tau", "f_plan", "f_meas", "body_p", "body_p_d", "body_R", "feet", "feet_d",
-             "cone_margin", "contact", "sliding_v", "status", "fdp_status", "step_ns", "wrench", "residual",
+    names = ("t", "q", "qd", "tau", "f_plan", "f_meas", "body_p", "body_p_d", "body_R", "feet", "feet_d",
+             "cone_margin", "contact", "sliding_v", "stability_plan", "stability_meas", "status", "fdp_status", "step_ns", "wrench", "residual",
              # the hx_control_step inputs of every period, for replays (benchmarks, firmware vectors)
              "in_x_d", "in_xd_d", "in_xdd_d", "in_gravity", "in_omega", "in_accel", "in_kp", "in_kv", "in_fixed",
              "in_transfer", "in_f_prev", "in_f_min")
@@ -130,16 +133,13 @@ def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quie
                                               f"below plan at t = {t:.3f} s")
                 break
             ph = ref.phase
-            if ph.index != phase_index:   # entering a phase: latch the forces the leaving tripod scales down
-                phase_index = ph.index
-                if last_f is not None:
-                    f_prev = last_f.copy()
             x_d, xd_d, xdd_d = ref.in_body()
             R = st.body_R
             g_body, a_body = R.T @ g_world, R.T @ ref.body_a   # in the measured body frame
             kp = np.repeat([kp_st if j in ph.support else kp_sw for j in range(L)], 3)
             kv = np.repeat([kv_st if j in ph.support else kv_sw for j in range(L)], 3)
-            # the arriving tripod starts unloaded: its least normal force grows as the leaving one's load fades
+            # the tripod's arriving feet start unloaded: their least normal force grows as the leaving one's load
+            # fades; in the other gaits the free feet are all loaded (a landing foot is fixed while it loads)
             f_min = scenario.f_min * (1.0 - ref.transfer) if ph.kind == "six" else scenario.f_min
 
             def control(fixed, f_prev):
@@ -147,19 +147,27 @@ def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quie
                                         scenario.mu_plan, omega=st.body_omega, accel=a_body, fixed=fixed,
                                         transfer=ref.transfer, f_prev=f_prev, sides=scenario.pyramid_sides,
                                         f_min=f_min, platform_servo=servo)
-            if last_f is None and ph.fixed_mask:   # t = 0: the full six-foot solve gives the forces to scale down
+            if ph.index != phase_index:   # entering a phase: latch the forces its fixed feet follow
+                phase_index = ph.index
+                if ph.kind == "load":     # the landing foot's share of a free solve, reached by (1 - s) f
+                    f_prev = control(0, None).f.copy()
+                elif last_f is not None:  # the leaving feet's current forces, scaled down by s
+                    f_prev = last_f.copy()
+            if last_f is None and ph.fixed_mask and ph.kind != "load":   # t = 0: a full solve gives the forces to scale
                 f_prev = control(0, None).f.copy()
             t0 = time.perf_counter_ns()
             out = control(ph.fixed_mask, f_prev)
             step_ns = time.perf_counter_ns() - t0
             last_f = out.f
-            desired = joint_state(lib, x_d, xd_d, xdd_d)   # the paper's joint-space trajectory (Fig. 15)
-            for key, value in (("t", t), ("q", st.q), ("qd", st.qd), ("q_d", desired.q), ("qd_d", desired.qd), ("tau", out.tau),
+            measured_hull = convex_hull(st.feet[list(loaded_legs(ph)), :2])
+            for key, value in (("t", t), ("q", st.q), ("qd", st.qd), ("tau", out.tau),
                                ("f_plan", (np.kron(np.eye(L), R) @ out.f).reshape(L, 3)),
                                ("f_meas", np.full((L, 3), np.nan) if st.contact_f is None else st.contact_f),
                                ("body_p", st.body_p), ("body_p_d", ref.body_p), ("body_R", R), ("feet", st.feet),
                                ("feet_d", ref.foot_p), ("cone_margin", out.cone_margin), ("contact", ph.contact_mask),
                                ("sliding_v", np.full((L, 3), np.nan) if st.sliding_v is None else st.sliding_v),
+                               ("stability_plan", stability[min(int(round(t / 0.01)), len(stability) - 1), 1:]),
+                               ("stability_meas", margin(st.body_p, measured_hull)),
                                ("status", out.status), ("fdp_status", out.fdp_status), ("step_ns", step_ns),
                                ("wrench", out.wrench), ("residual", out.residual),
                                ("in_x_d", x_d), ("in_xd_d", xd_d), ("in_xdd_d", xdd_d), ("in_gravity", g_body),
@@ -187,6 +195,9 @@ def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quie
     finally:
         progress.close()
     wall = time.perf_counter() - wall0
+    # the paper's joint-space trajectory (Fig. 15) of the planned foot states, after the loop: only the plots use it
+    desired = [joint_state(lib, *args) for args in zip(log["in_x_d"], log["in_xd_d"], log["in_xdd_d"])]
+    log["q_d"], log["qd_d"] = [js.q for js in desired], [js.qd for js in desired]
     arrays = {k: np.array(v) for k, v in log.items()}
     info = {"plant": plant, "terrain": scenario.terrain, "seed": scenario.seed, "control_rate": scenario.control_rate,
             "wall_seconds": wall, "simulated_seconds": float(arrays["t"][-1]) if len(arrays["t"]) else 0.0,
@@ -196,5 +207,8 @@ def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quie
             "leg_names": [leg.name for leg in robot.legs], "leg_dof": n,
             "stances": plan.stances, "footholds": [[p.tolist() for p in fh] for fh in plan.footholds],
             "start": list(scenario.start), "end": list(scenario.end), "precision": lib.precision,
-            "animation": animation_note, "animation_fps": animate_fps if frames else 0}
+            "animation": animation_note, "animation_fps": animate_fps if frames else 0,
+            "gait": scenario.gait, "stability_margin_required_m": scenario.stability_margin,
+            "planned_stability_margin_m": {"cog": float(stability[:, 1].min()), "zmp": float(stability[:, 2].min())},
+            "phases": [(ph.t0, ph.t1, ph.kind, list(ph.support)) for ph in plan.schedule.phases]}
     return SimulationResult(outcome, message, t, arrays, info, frames)

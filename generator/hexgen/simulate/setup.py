@@ -7,6 +7,7 @@ past a joint limit, before anything is simulated.
 from __future__ import annotations
 
 import dataclasses
+import fnmatch
 from fractions import Fraction
 from pathlib import Path
 
@@ -14,7 +15,10 @@ import numpy as np
 
 from ..build.model import build_model
 from ..control import GaitSchedule, Plan
+from ..control.gait_table import GaitError, PhaseTableSchedule, custom_table, standard_table
 from ..control.joint_space import joint_state
+from ..control.stability import StabilityError
+from ..description.errors import DescriptionError
 from ..description.model import Robot
 from ..runtime import HexgenLibrary
 from .terrain import Terrain
@@ -63,18 +67,91 @@ def gait_groups(robot: Robot) -> tuple[tuple[int, ...], tuple[int, ...]]:
     return tuple(tuple(j for j, leg in enumerate(robot.legs) if leg.gait_group == g) for g in names)
 
 
-def stand_pose(robot: Robot) -> np.ndarray:
-    return np.array([float(jt.stand.radians) for leg in robot.legs for jt in leg.model.joints])
+def stand_pose(robot: Robot, overrides=(), source: str = "") -> np.ndarray:
+    """Standing joint angles: the description's, with the scenario's [body].stand "LEG.JOINT" patterns applied
+    in file order (a later pattern wins)."""
+    names = [f"{leg.name}.{jt.name}" for leg in robot.legs for jt in leg.model.joints]
+    q = np.array([float(jt.stand.radians) for leg in robot.legs for jt in leg.model.joints])
+    for pattern, angle in overrides:
+        hit = [k for k, name in enumerate(names) if fnmatch.fnmatchcase(name, pattern)]
+        if not hit:
+            raise DescriptionError(source, f"body.stand.{pattern}", "matches no joint of the robot",
+                                   f"use LEG.JOINT names such as {names[0]} or {names[0].split('.')[0]}.*")
+        q[hit] = angle
+    return q
+
+
+def make_schedule(robot: Robot, scenario, nominal_xy):
+    """The scenario's gait for this robot; a gait that does not fit is a DescriptionError on the scenario."""
+    if scenario.gait == "tripod":
+        if len({leg.gait_group for leg in robot.legs}) != 2:
+            raise DescriptionError(scenario.source, "gait.kind", f"the tripod gait needs two gait groups; {robot.name} "
+                                   f"has {robot.num_legs} legs in {len({leg.gait_group for leg in robot.legs})}",
+                                   "use kind = \"wave\" or \"crawl\" (quadrupeds), or set gait_group A/B on the legs")
+        return GaitSchedule(gait_groups(robot), scenario.duration, scenario.cycles, scenario.six_support_fraction,
+                            scenario.transfer)
+    names = [leg.name for leg in robot.legs]
+    try:
+        table = custom_table(dict(scenario.phases), names, scenario.duty_factor, scenario.six_support_fraction) \
+            if scenario.gait == "custom" else standard_table(scenario.gait, nominal_xy, scenario.six_support_fraction)
+        schedule = PhaseTableSchedule(table, scenario.duration, scenario.cycles, names, scenario.transfer)
+    except GaitError as e:
+        raise DescriptionError(scenario.source, e.field, e.problem, e.fix) from None
+    period = 1.0 / scenario.control_rate
+    shortest = min(ph.t1 - ph.t0 for ph in schedule.phases)
+    if shortest < 5 * period:
+        raise DescriptionError(scenario.source, "gait.duration", f"a gait phase of {shortest:.3g} s is too short",
+                               "give every phase at least a few control periods: longer duration or fewer cycles")
+    return schedule
+
+
+def legs_com_offset(robot: Robot, lib: HexgenLibrary):
+    """feet (flat, body frame) -> the whole robot's CoG minus the platform's (body frame, m): the legs' link
+    masses at the joint angles of the analytic IK (link poses from the NumPy MDH model of check/reference)."""
+    from ..check.reference import LegReference
+    refs = [LegReference(leg) for leg in robot.legs]
+    total = float(robot.body.mass) + sum(float(r.mass.sum()) for r in refs)
+
+    def offset(feet) -> np.ndarray:
+        s = np.zeros(3)
+        for j, ref in enumerate(refs):
+            status, (q,) = lib.call("hx_leg_ik", j, feet[3 * j:3 * j + 3])
+            if status != 0:
+                q = stand_pose(robot)[robot.leg_dof * j:robot.leg_dof * (j + 1)]
+            for m, com, T in zip(ref.mass, ref.com, ref.frames(q)):
+                s += m * (T[:3, :3] @ com + T[:3, 3])
+        return s / total
+    return offset
 
 
 def make_plan(robot: Robot, scenario, lib: HexgenLibrary, terrain: Terrain) -> Plan:
     n = robot.leg_dof
-    q_stand = stand_pose(robot)
+    q_stand = stand_pose(robot, scenario.stand, scenario.source)
     nominal = np.array([lib.leg_fk(j, q_stand[n * j:n * j + n]) for j in range(robot.num_legs)])
-    schedule = GaitSchedule(gait_groups(robot), scenario.duration, scenario.cycles, scenario.six_support_fraction,
-                            scenario.transfer)
-    return Plan(schedule, scenario.start, scenario.end, scenario.body_height, scenario.step_height, nominal,
-                terrain.height, scenario.foot_radius)
+    schedule = make_schedule(robot, scenario, nominal[:, :2])
+    try:
+        return Plan(schedule, scenario.start, scenario.end, scenario.body_height, scenario.step_height, nominal,
+                    terrain.height, scenario.foot_radius, gravity=float(robot.gravity),
+                    com_offset=legs_com_offset(robot, lib),
+                    sway_margin=None if scenario.gait == "tripod" else scenario.stability_margin)
+    except StabilityError as e:
+        raise PlanError(f"{e}; fix: lower gait.stability_margin, walk slower (longer gait.duration, more gait.cycles) "
+                        "or stand wider (body.stand)") from None
+
+
+def check_stability(plan: Plan, required: float, every: float = 0.01) -> np.ndarray:
+    """Rows (t, CoG margin, ZMP margin) of the plan on a time grid; PlanError below ``required``."""
+    rows = []
+    for t in np.arange(0.0, plan.duration + 1e-9, every):
+        c, z = plan.stability(float(t))
+        rows.append((float(t), c, z))
+        for k, (v, what) in enumerate(((c, "CoG"), (z, "ZMP"))):
+            if v < required - 1e-9:
+                where = f"{100 * v:.1f} cm inside" if v >= 0 else f"{-100 * v:.1f} cm outside"
+                raise PlanError(f"t = {t:.2f} s: the planned {what} is {where} the support polygon, "
+                                f"below gait.stability_margin = {100 * required:g} cm; fix: lower the margin, walk slower "
+                                "or use a gait with more feet down (wave, crawl)")
+    return np.array(rows)
 
 
 def joint_limits(robot: Robot) -> tuple[np.ndarray, np.ndarray]:

@@ -1,0 +1,126 @@
+"""MuJoCo plant of an imported robot, built by MuJoCo's own compiler from the *original* URDF.
+
+Nothing of hexgen's import is used for the physics: MuJoCo parses the URDF, merges its fixed links
+(``fusestatic``) and takes its masses, inertias, joint axes, limits, damping and friction as written.
+Only what a walking simulation needs is added: a free joint on the base link, a sphere at each foot
+point (the only collision geoms: the URDF's meshes are dropped, they need not be installed), a torque
+motor per leg joint clamped at the URDF's effort limit (as the robot's drives would), the terrain, and
+the contact settings of the hexapod's plant (elliptic cone, impratio 10, solref 0.004 1). Links get
+visual-only capsules for ``--animate``. The mapping to hexgen (which joints are leg j's, the foot point,
+the body frame's origin in the base link) comes from the description's [urdf] table.
+
+State in hexgen's convention: body_p is the body frame's origin (the platform CoG, ``urdf.body_origin``
+in the base link), body axes are the base link's, q in the description's leg-major order.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .plants import MujocoPlant, PlantState
+
+_DROP = ("gazebo", "transmission", "mujoco")
+
+
+def _robot_xml(robot, foot_radius: float) -> str:
+    """MJCF text of the original URDF as MuJoCo compiles it, with a free base and the foot spheres."""
+    import mujoco
+    from lxml import etree
+    root = etree.fromstring(open(robot.urdf.file, "rb").read())
+    for tag in ("visual", "collision"):
+        for el in root.findall(f".//{tag}"):
+            el.getparent().remove(el)
+    for el in [e for tag in _DROP for e in root.findall(tag)]:
+        root.remove(el)
+    extension = etree.SubElement(root, "mujoco")
+    etree.SubElement(extension, "compiler", fusestatic="true", discardvisual="true", balanceinertia="false")
+    spec = mujoco.MjSpec.from_string(etree.tostring(root).decode())
+    spec.body(robot.urdf.base_link).add_freejoint()
+    for leg in robot.legs:
+        m = robot.urdf.leg(leg.name)
+        pos = [float(v) for v in m.foot_offset]
+        body = spec.body(m.foot_link)
+        body.add_site(name=f"hexgen_foot_{leg.name}", pos=pos)
+        body.add_geom(name=f"hexgen_foot_{leg.name}", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[foot_radius, 0, 0],
+                      pos=pos, mass=0)
+    spec.compile()
+    return spec.to_xml()
+
+
+def _walking_model(robot, xml: str, terrain, timestep: float) -> str:
+    from lxml import etree
+    root = etree.fromstring(xml.encode())
+    for old in root.findall("option"):
+        root.remove(old)
+    root.insert(0, etree.XML(f'<option timestep="{timestep!r}" cone="elliptic" impratio="10"/>'))
+    default = etree.SubElement(root, "default")
+    etree.SubElement(default, "geom", friction=f"{float(robot.friction)!r} 0.005 0.0001", condim="3", solref="0.004 1")
+    asset = root.find("asset") if root.find("asset") is not None else etree.SubElement(root, "asset")
+    if terrain.mjcf_asset():
+        asset.append(etree.XML(terrain.mjcf_asset()))
+    world = root.find("worldbody")
+    for geom in etree.XML(f"<g>{terrain.mjcf_ground()}</g>"):
+        world.insert(0, geom)
+    world.insert(0, etree.XML('<light pos="0 0 3" dir="0 0 -1" directional="true"/>'))
+    for body in world.iter("body"):   # visual-only links for the renderer: a capsule to every child body
+        for child in body.findall("body"):
+            p = child.get("pos", "0 0 0")
+            if np.linalg.norm(np.array(p.split(), float)) > 1e-6:
+                etree.SubElement(body, "geom", type="capsule", fromto=f"0 0 0 {p}", size="0.012", contype="0",
+                                 conaffinity="0", mass="0", rgba="0.35 0.45 0.7 1")
+    actuator = etree.SubElement(root, "actuator")
+    for leg in robot.legs:
+        for name, jt in zip(robot.urdf.leg(leg.name).joints, leg.model.joints):
+            tm = float(jt.torque_max)
+            etree.SubElement(actuator, "motor", name=f"hexgen_{name}", joint=name, ctrlrange=f"{-tm!r} {tm!r}",
+                             ctrllimited="true")
+    return etree.tostring(root, pretty_print=True).decode()
+
+
+class UrdfMujocoPlant(MujocoPlant):
+    name = "mujoco"
+
+    def __init__(self, robot, terrain, timestep: float, foot_radius: float):   # noqa: super() builds hexgen's MJCF
+        import mujoco
+        self.mj = mujoco
+        self.xml = _walking_model(robot, _robot_xml(robot, foot_radius), terrain, timestep)
+        self.model = mujoco.MjModel.from_xml_string(self.xml)
+        data = terrain.hfield_data()
+        if data is not None:
+            self.model.hfield_data[:] = data
+        self.data = mujoco.MjData(self.model)
+        self.L, self.n = robot.num_legs, robot.leg_dof
+        self.mu = float(robot.friction)
+        obj = mujoco.mjtObj
+        self.foot_geoms = [mujoco.mj_name2id(self.model, obj.mjOBJ_GEOM, f"hexgen_foot_{leg.name}") for leg in robot.legs]
+        self.foot_sites = [mujoco.mj_name2id(self.model, obj.mjOBJ_SITE, f"hexgen_foot_{leg.name}") for leg in robot.legs]
+        self.body_id = mujoco.mj_name2id(self.model, obj.mjOBJ_BODY, robot.urdf.base_link)
+        self._geom_to_leg = {g: j for j, g in enumerate(self.foot_geoms)}
+        self.origin = np.array([float(v) for v in robot.urdf.body_origin])   # hexgen body origin in the base link
+        self.qadr, self.vadr = [], []
+        for leg in robot.legs:
+            for name in robot.urdf.leg(leg.name).joints:
+                jid = mujoco.mj_name2id(self.model, obj.mjOBJ_JOINT, name)
+                self.qadr.append(self.model.jnt_qposadr[jid])
+                self.vadr.append(self.model.jnt_dofadr[jid])
+        # the motors were added in hexgen's joint order: ctrl[k] drives joint k
+
+    def reset(self, q0, body_p):
+        d = self.data
+        self.mj.mj_resetData(self.model, d)
+        d.qpos[3:7] = (1.0, 0.0, 0.0, 0.0)
+        d.qpos[:3] = np.asarray(body_p, float) - self.origin
+        d.qpos[self.qadr] = q0
+        self.mj.mj_forward(self.model, d)
+
+    def state(self) -> PlantState:
+        d = self.data
+        R = d.xmat[self.body_id].reshape(3, 3).copy()
+        omega_body = d.qvel[3:6].copy()                  # MuJoCo's free joint: angular velocity in the local frame
+        lever = R @ self.origin
+        body_p = d.qpos[:3] + lever
+        body_v = d.qvel[:3] + np.cross(R @ omega_body, lever)
+        feet = np.array([d.site_xpos[s].copy() for s in self.foot_sites])
+        forces, slide = self.contacts()
+        return PlantState(float(d.time), d.qpos[self.qadr].copy(), d.qvel[self.vadr].copy(), body_p, R, body_v,
+                          omega_body, feet, forces, slide)
