@@ -8,7 +8,7 @@ DEMO_DIR := build/demo
 
 ROBOTS_DIR = $(shell $(PY) -c "import importlib.metadata as m; print(m.distribution('example-robot-data').locate_file('cmeel.prefix/share/example-robot-data/robots'))" 2>/dev/null)
 
-.PHONY: import-examples firmware-report-a1 demo test venv deps-demo deps-test deps-firmware deps-simulate deps-bench regenerate verify simulate bench firmware-test \
+.PHONY: import-examples walk-a1 firmware-report-a1 demo test venv deps-demo deps-test deps-firmware deps-simulate deps-bench regenerate verify simulate bench firmware-test \
         firmware-report fuzz clean test-steps demo-steps
 
 # System packages: tools/system_deps.py is the one list (installs the missing ones with apt-get on Debian).
@@ -43,6 +43,10 @@ demo-steps: deps-demo $(PY)
 	@echo "plots and summary.json of the walk: $(DEMO_DIR)/sim"
 
 # The same walk on both plants, written to build/sim/{mujoco,model} (MuJoCo also renders walk.gif).
+# An imported quadruped walking: A1 from example-robot-data's URDF, MuJoCo compiling that same URDF.
+walk-a1: import-examples
+	$(VENV)/bin/hexgen simulate build/robots/a1.toml --scenario configs/crawl_a1.toml --animate --fps 4 -o build/sim/a1
+
 simulate: deps-simulate $(PY)
 	$(VENV)/bin/hexgen simulate $(CONFIG) --scenario $(SCENARIO) --plant mujoco --animate --fps 4 -o build/sim/mujoco
 	$(VENV)/bin/hexgen simulate $(CONFIG) --scenario $(SCENARIO) --plant model -o build/sim/model
