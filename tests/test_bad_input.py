@@ -253,17 +253,23 @@ def test_build_in_a_path_make_cannot_take(tmp_path):
 
 
 def test_a_plan_error_leaves_nothing_behind(tmp_path, capsys):
-    """exit 4 (the plan cannot be followed: here one gait group for the tripod): the controller the run
-    built is removed again; what the user had in the folder stays."""
-    from conftest import QUADRUPED
-    fresh = tmp_path / "run"
-    assert main(["simulate", str(QUADRUPED), "--plant", "model", "-o", str(fresh), "--no-plots", "-q"]) == 4
-    assert "nothing written" in capsys.readouterr().err and not fresh.exists()
-    mine = tmp_path / "mine"
-    mine.mkdir()
-    (mine / "notes.txt").write_text("keep me")
-    assert main(["simulate", str(QUADRUPED), "--plant", "model", "-o", str(mine), "--no-plots", "-q"]) == 4
-    assert sorted(os.listdir(mine)) == ["notes.txt"]
+    """exit 4 (the plan cannot be followed: a stability margin no body position meets) and exit 2 (the
+    tripod on a robot with one gait group, found once the feet are known): the controller the run built
+    is removed again; what the user had in the folder stays."""
+    from conftest import QUADRUPED, ROOT
+    strict = tmp_path / "strict.toml"
+    text = (ROOT / "configs" / "crawl_a1.toml").read_text().replace('stability_margin = "3 cm"', 'stability_margin = "30 cm"')
+    strict.write_text("\n".join(line for line in text.splitlines() if not line.startswith("stand =")) + "\n")
+    for scenario, code, said in ((None, 2, "gait.kind"), (strict, 4, "nothing written")):
+        extra = [] if scenario is None else ["--scenario", str(scenario)]
+        fresh = tmp_path / f"run{code}"
+        assert main(["simulate", str(QUADRUPED), "--plant", "model", "-o", str(fresh), "--no-plots", "-q", *extra]) == code
+        assert said in capsys.readouterr().err and not fresh.exists()
+        mine = tmp_path / f"mine{code}"
+        mine.mkdir()
+        (mine / "notes.txt").write_text("keep me")
+        assert main(["simulate", str(QUADRUPED), "--plant", "model", "-o", str(mine), "--no-plots", "-q", *extra]) == code
+        assert sorted(os.listdir(mine)) == ["notes.txt"]
 
 
 def test_an_unsatisfiable_scenario_stops_cleanly(tmp_path):

@@ -11,7 +11,7 @@ from pathlib import Path
 def cmd_simulate(args, progress) -> int:
     if args.animate:
         os.environ.setdefault("MUJOCO_GL", "osmesa")   # off-screen rendering; must be set before mujoco loads
-    from .description import load_robot
+    from .description import DescriptionError, load_robot
     from .description.scenario import check_scenario, load_scenario
     from .simulate import simulate
     from .simulate.metrics import check_targets, format_summary
@@ -33,6 +33,9 @@ def cmd_simulate(args, progress) -> int:
         _remove_what_this_run_made(out, before)
         print(f"hexgen: the plan cannot be followed: {e} (nothing written)", file=sys.stderr)
         return 4
+    except DescriptionError:   # a gait that does not fit the robot: found once its feet are known
+        _remove_what_this_run_made(out, before)
+        raise
     say(f"writing log, summary{'' if args.no_plots else ' and plots'} to {out}")
     summary = write_run(result, out, make_plots=not args.no_plots)
     print(f"hexgen simulate: {robot.name}, {args.plant} plant, {scenario.terrain} terrain, seed {scenario.seed}")

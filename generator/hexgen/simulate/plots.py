@@ -111,6 +111,36 @@ def top_view(log, info, path):
     _finish(plt, fig, path)
 
 
+def support_polygons(log, info, path):
+    """Top view of the loaded feet's polygons at the middle of every phase with the planned and measured
+    CoG, and the static-stability margins over time (planned CoG / ZMP, measured platform CoG)."""
+    from ..control.stability import convex_hull
+    plt = _plt()
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12, 5.5), gridspec_kw={"width_ratios": [1.1, 1]})
+    t = log["t"]
+    for k, (t0, t1, kind, support) in enumerate(info["phases"]):
+        i = min(int(np.searchsorted(t, 0.5 * (t0 + t1))), len(t) - 1)
+        loaded = [j for j in support]
+        if kind in ("swing", "support", "six") and len(loaded) >= 3:
+            hull = convex_hull(log["feet"][i, loaded, :2])
+            ax.fill(hull[:, 0], hull[:, 1], alpha=0.06, color="C0", lw=0.5, ec="C0")
+    ax.plot(log["body_p_d"][:, 0], log["body_p_d"][:, 1], lw=2, alpha=0.5, label="planned platform CoG")
+    ax.plot(log["body_p"][:, 0], log["body_p"][:, 1], lw=1, label="measured platform CoG")
+    ax.set_aspect("equal")
+    ax.set_xlabel("X (m)")
+    ax.set_ylabel("Y (m)")
+    ax.set_title(f"Support polygons ({info.get('gait', 'tripod')} gait) and the CoG")
+    ax.legend(fontsize=7, loc="upper left")
+    plan = np.asarray(log["stability_plan"])
+    ax2.plot(t, 1000 * plan[:, 0], label="planned whole-robot CoG")
+    ax2.plot(t, 1000 * plan[:, 1], lw=0.8, label="planned ZMP")
+    ax2.plot(t, 1000 * np.asarray(log["stability_meas"]), lw=0.6, label="measured platform CoG")
+    ax2.axhline(1000 * info.get("stability_margin_required_m", 0.0), color="k", ls="--", lw=0.8, label="required")
+    _time_axes(ax2, "margin inside the loaded feet's polygon (mm)")
+    ax2.set_title("Static stability margin")
+    _finish(plt, fig, path)
+
+
 def friction_margin(log, info, path):
     plt = _plt()
     fig, ax = plt.subplots(1, 1, figsize=(10, 4))
@@ -133,4 +163,5 @@ def friction_margin(log, info, path):
 
 
 ALL = {"joint_errors.png": joint_errors, "joint_torques.png": joint_torques, "ground_reactions.png": ground_reactions,
-       "path_top_view.png": top_view, "friction_margin.png": friction_margin}
+       "path_top_view.png": top_view, "friction_margin.png": friction_margin,
+       "support_polygons.png": support_polygons}
