@@ -8,7 +8,6 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 from itertools import combinations
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -137,24 +136,24 @@ def _triangle_margin(p, corners):
     return out
 
 
-@pytest.fixture(scope="module")
-def a1(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("a1")
+def _imported(tmp_path_factory, name):
+    """(robot, generated folder, library) of a real robot imported by `hexgen import` from its URDF."""
     from hexgen.cli import main
-    toml = folder / "a1.toml"
-    assert main(["import", str(robots_folder() / REAL_ROBOTS["a1"]), "-o", str(toml), "-q"]) == 0
+    folder = tmp_path_factory.mktemp(name)
+    toml = folder / f"{name}.toml"
+    assert main(["import", str(robots_folder() / REAL_ROBOTS[name]), "-o", str(toml), "-q"]) == 0
     robot = load_robot(toml)
     return (robot, *build_model(robot, folder / "lib"))
+
+
+@pytest.fixture(scope="module")
+def a1(tmp_path_factory):
+    return _imported(tmp_path_factory, "a1")
 
 
 @pytest.fixture(scope="module")
 def solo12(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("solo12")
-    from hexgen.cli import main
-    toml = folder / "solo12.toml"
-    assert main(["import", str(robots_folder() / REAL_ROBOTS["solo12"]), "-o", str(toml), "-q"]) == 0
-    robot = load_robot(toml)
-    return (robot, *build_model(robot, folder / "lib"))
+    return _imported(tmp_path_factory, "solo12")
 
 
 def test_crawl_plan_keeps_the_cog_inside_the_loaded_feet(a1):

@@ -83,14 +83,7 @@ class UrdfMujocoPlant(MujocoPlant):
     def __init__(self, robot, terrain, timestep: float, foot_radius: float):   # noqa: super() builds hexgen's MJCF
         import mujoco
         self.mj = mujoco
-        self.xml = _walking_model(robot, _robot_xml(robot, foot_radius), terrain, timestep)
-        self.model = mujoco.MjModel.from_xml_string(self.xml)
-        data = terrain.hfield_data()
-        if data is not None:
-            self.model.hfield_data[:] = data
-        self.data = mujoco.MjData(self.model)
-        self.L, self.n = robot.num_legs, robot.leg_dof
-        self.mu = float(robot.friction)
+        self._compile(robot, _walking_model(robot, _robot_xml(robot, foot_radius), terrain, timestep), terrain)
         obj = mujoco.mjtObj
         self.foot_geoms = [mujoco.mj_name2id(self.model, obj.mjOBJ_GEOM, f"hexgen_foot_{leg.name}") for leg in robot.legs]
         self.foot_sites = [mujoco.mj_name2id(self.model, obj.mjOBJ_SITE, f"hexgen_foot_{leg.name}") for leg in robot.legs]

@@ -94,19 +94,23 @@ class MujocoPlant:
         xml = robot_to_mjcf(robot, fixed_base=False, foot_radius=foot_radius, timestep=timestep,
                             ground=terrain.mjcf_ground(), asset=terrain.mjcf_asset(), contact_solref="0.004 1",
                             options='cone="elliptic" impratio="10"', visuals=True)
-        self.xml = xml
-        self.model = mujoco.MjModel.from_xml_string(xml)
-        data = terrain.hfield_data()
-        if data is not None:
-            self.model.hfield_data[:] = data
-        self.data = mujoco.MjData(self.model)
-        self.L, self.n = robot.num_legs, robot.leg_dof
-        self.mu = float(robot.friction)
+        self._compile(robot, xml, terrain)
         obj = mujoco.mjtObj
         self.foot_geoms = [mujoco.mj_name2id(self.model, obj.mjOBJ_GEOM, f"{leg.name}_foot") for leg in robot.legs]
         self.foot_sites = [mujoco.mj_name2id(self.model, obj.mjOBJ_SITE, f"{leg.name}_foot") for leg in robot.legs]
         self.body_id = mujoco.mj_name2id(self.model, obj.mjOBJ_BODY, "body")
         self._geom_to_leg = {g: j for j, g in enumerate(self.foot_geoms)}
+
+    def _compile(self, robot, xml: str, terrain) -> None:
+        """Model and data from the MJCF text, the terrain's heights filled in."""
+        self.xml = xml
+        self.model = self.mj.MjModel.from_xml_string(xml)
+        data = terrain.hfield_data()
+        if data is not None:
+            self.model.hfield_data[:] = data
+        self.data = self.mj.MjData(self.model)
+        self.L, self.n = robot.num_legs, robot.leg_dof
+        self.mu = float(robot.friction)
 
     def renderer(self, width: int = 400, height: int = 300):
         """An off-screen renderer and a camera that follows the body (needs MUJOCO_GL=osmesa or egl)."""
