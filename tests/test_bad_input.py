@@ -296,7 +296,7 @@ def test_animate_without_an_off_screen_gl_still_runs(tmp_path):
     env = dict(hexgen_cli_env(), MUJOCO_GL="glx")
     env.pop("DISPLAY", None)
     proc = subprocess.run([sys.executable, "-m", "hexgen.cli", "simulate", "--plant", "mujoco", "-o", str(tmp_path / "run"),
-                           "--no-plots", "--duration", "0.3", "--animate", "-q"], capture_output=True, text=True, env=env)
+                           "--no-plots", "--duration", "3", "--animate", "-q"], capture_output=True, text=True, env=env)
     assert proc.returncode in (0, 5), proc.stderr
     assert "animation not rendered" in proc.stdout and "Traceback" not in proc.stderr
     assert not (tmp_path / "run" / "walk.gif").exists()
