@@ -123,7 +123,6 @@ class PhaseTableSchedule:
         lead = 5 * w
         end_fraction = lead + (cycles - 1) + max(p + s for p, s in zip(table.lift, table.swing)) + w
         T = duration / end_fraction
-        self.cycle, self.window = T, w * T
         swings = [[((lead + c + table.lift[j]) * T, (lead + c + table.lift[j] + table.swing[j]) * T)
                    for c in range(cycles)] for j in range(L)]
         windows = []   # (t0, t1, mode, legs)
@@ -169,7 +168,6 @@ class PhaseTableSchedule:
         self.phases = tuple(phases)
         self.swings = swings
         self.knots = sorted({0.0, duration} | {a - w * T for sw in swings for a, _ in sw})
-        self.step = T / L
 
     def phase_at(self, t: float) -> Phase:
         lo, hi = 0, len(self.phases) - 1

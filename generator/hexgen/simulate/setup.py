@@ -56,14 +56,17 @@ def mismatched(robot: Robot, mass: float, length: float) -> Robot:
     return dataclasses.replace(robot, body=body, leg_models=tuple(models.values()), legs=legs)
 
 
-def gait_groups(robot: Robot) -> tuple[tuple[int, ...], tuple[int, ...]]:
+def gait_groups(robot: Robot, source: str) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """The tripods: leg indices per gait group, in the description's order; a DescriptionError on the
+    scenario ``source`` (its gait.kind) unless there are exactly two."""
     names = []
     for leg in robot.legs:
         if leg.gait_group not in names:
             names.append(leg.gait_group)
     if len(names) != 2:
-        raise PlanError(f"{robot.source}: the tripod gait needs exactly two gait groups, found {names}; "
-                        "fix: set gait_group = \"A\" or \"B\" on every [[legs]] entry")
+        raise DescriptionError(source, "gait.kind", f"the tripod gait needs two gait groups; {robot.name} "
+                               f"has {robot.num_legs} legs in {len(names)}",
+                               "use kind = \"wave\" or \"crawl\" (quadrupeds), or set gait_group A/B on the legs")
     return tuple(tuple(j for j, leg in enumerate(robot.legs) if leg.gait_group == g) for g in names)
 
 
@@ -84,12 +87,8 @@ def stand_pose(robot: Robot, overrides=(), source: str = "") -> np.ndarray:
 def make_schedule(robot: Robot, scenario, nominal_xy):
     """The scenario's gait for this robot; a gait that does not fit is a DescriptionError on the scenario."""
     if scenario.gait == "tripod":
-        if len({leg.gait_group for leg in robot.legs}) != 2:
-            raise DescriptionError(scenario.source, "gait.kind", f"the tripod gait needs two gait groups; {robot.name} "
-                                   f"has {robot.num_legs} legs in {len({leg.gait_group for leg in robot.legs})}",
-                                   "use kind = \"wave\" or \"crawl\" (quadrupeds), or set gait_group A/B on the legs")
-        return GaitSchedule(gait_groups(robot), scenario.duration, scenario.cycles, scenario.six_support_fraction,
-                            scenario.transfer)
+        return GaitSchedule(gait_groups(robot, scenario.source), scenario.duration, scenario.cycles,
+                            scenario.six_support_fraction, scenario.transfer)
     names = [leg.name for leg in robot.legs]
     try:
         table = custom_table(dict(scenario.phases), names, scenario.duty_factor, scenario.six_support_fraction) \
