@@ -22,32 +22,53 @@ def _massless_with_inertia(link) -> bool:
     return any(float(inertia.get(k, 0)) != 0 for k in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz"))
 
 
+def stripped_urdf(robot: Robot):
+    """The original URDF's element tree without what MuJoCo need not (or cannot) read: visual and
+    collision elements (their meshes need not be installed) and simulator-specific tags."""
+    from lxml import etree
+    root = etree.fromstring(open(robot.urdf.file, "rb").read())
+    for tag in ("visual", "collision"):
+        for el in root.findall(f".//{tag}"):
+            el.getparent().remove(el)
+    for el in root.findall("gazebo") + root.findall("transmission") + root.findall("mujoco"):
+        root.remove(el)
+    return root
+
+
+def urdf_spec(robot: Robot, root, foot_radius: float | None = None):
+    """MjSpec of a stripped URDF as MuJoCo compiles it (fixed links fused by MuJoCo), the base link on a free
+    joint, a site "hexgen_foot_LEG" at every foot point and, given ``foot_radius``, a massless sphere geom
+    of the same name there."""
+    import mujoco
+    from lxml import etree
+    extension = etree.SubElement(root, "mujoco")
+    etree.SubElement(extension, "compiler", fusestatic="true", discardvisual="true", balanceinertia="false")
+    spec = mujoco.MjSpec.from_string(etree.tostring(root).decode())
+    spec.body(robot.urdf.base_link).add_freejoint()
+    for leg in robot.legs:
+        m = robot.urdf.leg(leg.name)
+        pos = [float(v) for v in m.foot_offset]
+        body = spec.body(m.foot_link)
+        body.add_site(name=f"hexgen_foot_{leg.name}", pos=pos)
+        if foot_radius is not None:
+            body.add_geom(name=f"hexgen_foot_{leg.name}", type=mujoco.mjtGeom.mjGEOM_SPHERE,
+                          size=[foot_radius, 0, 0], pos=pos, mass=0)
+    return spec
+
+
 class MujocoUrdf:
     def __init__(self, robot: Robot):
         import mujoco
-        from lxml import etree
         self.robot = robot
-        root = etree.fromstring(open(robot.urdf.file, "rb").read())
-        for tag in ("visual", "collision"):
-            for el in root.findall(f".//{tag}"):
-                el.getparent().remove(el)
-        for el in root.findall("gazebo") + root.findall("transmission") + root.findall("mujoco"):
-            root.remove(el)
+        root = stripped_urdf(robot)
         massless = [link.get("name") for link in root.findall("link") if _massless_with_inertia(link)]
         if massless:   # measured on Bolt: MuJoCo then agrees with hexgen on the URDF with those inertias zeroed
             raise ValueError(f"MuJoCo ignores the inertia of zero-mass links ({', '.join(massless[:3])}); "
                              "Pinocchio, which keeps it as hexgen does, is the reference here")
-        extension = etree.SubElement(root, "mujoco")
-        etree.SubElement(extension, "compiler", fusestatic="true", discardvisual="true", balanceinertia="false")
-        spec = mujoco.MjSpec.from_string(etree.tostring(root).decode())
-        base = spec.body(robot.urdf.base_link)
-        base.add_freejoint()
+        spec = urdf_spec(robot, root)
         for joint in spec.joints:
             joint.damping = np.zeros_like(joint.damping)
             joint.frictionloss, joint.armature = 0.0, 0.0
-        for leg in robot.legs:
-            m = robot.urdf.leg(leg.name)
-            spec.body(m.foot_link).add_site(name=f"hexgen_foot_{leg.name}", pos=[float(v) for v in m.foot_offset])
         self.model = spec.compile()
         self.model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONSTRAINT | mujoco.mjtDisableBit.mjDSBL_CONTACT
         self.data = mujoco.MjData(self.model)

@@ -19,30 +19,11 @@ import numpy as np
 
 from .plants import MujocoPlant, PlantState
 
-_DROP = ("gazebo", "transmission", "mujoco")
-
 
 def _robot_xml(robot, foot_radius: float) -> str:
     """MJCF text of the original URDF as MuJoCo compiles it, with a free base and the foot spheres."""
-    import mujoco
-    from lxml import etree
-    root = etree.fromstring(open(robot.urdf.file, "rb").read())
-    for tag in ("visual", "collision"):
-        for el in root.findall(f".//{tag}"):
-            el.getparent().remove(el)
-    for el in [e for tag in _DROP for e in root.findall(tag)]:
-        root.remove(el)
-    extension = etree.SubElement(root, "mujoco")
-    etree.SubElement(extension, "compiler", fusestatic="true", discardvisual="true", balanceinertia="false")
-    spec = mujoco.MjSpec.from_string(etree.tostring(root).decode())
-    spec.body(robot.urdf.base_link).add_freejoint()
-    for leg in robot.legs:
-        m = robot.urdf.leg(leg.name)
-        pos = [float(v) for v in m.foot_offset]
-        body = spec.body(m.foot_link)
-        body.add_site(name=f"hexgen_foot_{leg.name}", pos=pos)
-        body.add_geom(name=f"hexgen_foot_{leg.name}", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[foot_radius, 0, 0],
-                      pos=pos, mass=0)
+    from ..check.mujoco_urdf import stripped_urdf, urdf_spec
+    spec = urdf_spec(robot, stripped_urdf(robot), foot_radius)
     spec.compile()
     return spec.to_xml()
 
