@@ -116,8 +116,9 @@ class Sway:
         self.pieces = pieces   # (t0, t1, d0, d1): d0 -> d1 over [t0, t1] (d0 == d1: a hold)
 
     def __call__(self, t: float):
-        for t0, t1, d0, d1 in self.pieces:
-            if t < t1 or (t0, t1, d0, d1) == self.pieces[-1]:
+        last = len(self.pieces) - 1
+        for k, (t0, t1, d0, d1) in enumerate(self.pieces):
+            if t < t1 or k == last:
                 s, ds, dds = min_jerk((t - t0) / (t1 - t0))
                 T = t1 - t0
                 return d0 + (d1 - d0) * s, (d1 - d0) * ds / T, (d1 - d0) * dds / (T * T)

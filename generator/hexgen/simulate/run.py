@@ -64,7 +64,8 @@ def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quie
     say("checking that every planned foot position is reachable")
     check_reachable(robot, plan, lib)
     say("checking the planned CoG and ZMP against the support polygons")
-    stability = check_stability(plan, scenario.stability_margin)   # rows (t, CoG margin, ZMP margin), 10 ms apart
+    stability = check_stability(plan, scenario.stability_margin)   # rows (t, CoG margin, ZMP margin)
+    grid = stability[1, 0] - stability[0, 0] if len(stability) > 1 else 1.0   # its time step: rows looked up by t
     L, n = robot.num_legs, robot.leg_dof
     N = L * n
     g = float(robot.gravity)
@@ -166,7 +167,7 @@ def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quie
                                ("body_p", st.body_p), ("body_p_d", ref.body_p), ("body_R", R), ("feet", st.feet),
                                ("feet_d", ref.foot_p), ("cone_margin", out.cone_margin), ("contact", ph.contact_mask),
                                ("sliding_v", np.full((L, 3), np.nan) if st.sliding_v is None else st.sliding_v),
-                               ("stability_plan", stability[min(int(round(t / 0.01)), len(stability) - 1), 1:]),
+                               ("stability_plan", stability[min(int(round(t / grid)), len(stability) - 1), 1:]),
                                ("stability_meas", margin(st.body_p, measured_hull)),
                                ("status", out.status), ("fdp_status", out.fdp_status), ("step_ns", step_ns),
                                ("wrench", out.wrench), ("residual", out.residual),

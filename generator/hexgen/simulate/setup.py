@@ -110,13 +110,14 @@ def legs_com_offset(robot: Robot, lib: HexgenLibrary):
     from ..check.reference import LegReference
     refs = [LegReference(leg) for leg in robot.legs]
     total = float(robot.body.mass) + sum(float(r.mass.sum()) for r in refs)
+    n, stand = robot.leg_dof, stand_pose(robot)
 
     def offset(feet) -> np.ndarray:
         s = np.zeros(3)
         for j, ref in enumerate(refs):
             status, (q,) = lib.call("hx_leg_ik", j, feet[3 * j:3 * j + 3])
-            if status != 0:
-                q = stand_pose(robot)[robot.leg_dof * j:robot.leg_dof * (j + 1)]
+            if status != 0:   # out of reach: the check before the run names it; here the stand posture stands in
+                q = stand[n * j:n * j + n]
             for m, com, T in zip(ref.mass, ref.com, ref.frames(q)):
                 s += m * (T[:3, :3] @ com + T[:3, 3])
         return s / total
