@@ -120,9 +120,8 @@ def support_polygons(log, info, path):
     t = log["t"]
     for k, (t0, t1, kind, support) in enumerate(info["phases"]):
         i = min(int(np.searchsorted(t, 0.5 * (t0 + t1))), len(t) - 1)
-        loaded = [j for j in support]
-        if kind in ("swing", "support", "six") and len(loaded) >= 3:
-            hull = convex_hull(log["feet"][i, loaded, :2])
+        if kind in ("swing", "support", "six") and len(support) >= 3:   # no foot fixed: every support foot is loaded
+            hull = convex_hull(log["feet"][i, list(support), :2])
             ax.fill(hull[:, 0], hull[:, 1], alpha=0.06, color="C0", lw=0.5, ec="C0")
     ax.plot(log["body_p_d"][:, 0], log["body_p_d"][:, 1], lw=2, alpha=0.5, label="planned platform CoG")
     ax.plot(log["body_p"][:, 0], log["body_p"][:, 1], lw=1, label="measured platform CoG")
