@@ -71,6 +71,7 @@ int main(int argc, char **argv) {
       in.kp = s[i].kp; in.kv = s[i].kv; in.contact_mask = s[i].contact; in.fixed_mask = s[i].fixed;
       in.transfer = s[i].transfer; in.f_prev = s[i].f_prev; in.mu = (hx_real)rec[175]; in.tau_max = NULL;
       in.sides = 4; in.f_min = s[i].f_min; in.damping = 0; in.platform_servo = 1;
+      in.q_posture = NULL; in.posture_kp = in.posture_kv = 0;
       t0 = now_ns();
       status = hx_control_step(&in, &out, &ws);
       t1 = now_ns();

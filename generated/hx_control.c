@@ -128,6 +128,9 @@ static int hx_control_inputs_ok(const hx_control_input *in) {
   for (k = 0; k < 3 * HX_NUM_LEGS; ++k)
     if (in->kp[k] < 0 || in->kv[k] < 0) return HX_ERR_BAD_PARAMETER;
   if (in->platform_servo != 0 && in->platform_servo != 1) return HX_ERR_BAD_PARAMETER;
+  if (in->q_posture != NULL && !hx_rt_all_finite(in->q_posture, HX_NUM_JOINTS)) return HX_ERR_NONFINITE_INPUT;
+  if (!hx_rt_all_finite(&in->posture_kp, 1) || !hx_rt_all_finite(&in->posture_kv, 1)) return HX_ERR_NONFINITE_INPUT;
+  if (in->posture_kp < 0 || in->posture_kv < 0) return HX_ERR_BAD_PARAMETER;
   if (in->damping < 0 || !(in->mu > 0) || in->mu > HX_FDP_MU_MAX || in->transfer < 0 || in->transfer > 1 ||
       in->f_min < 0 || (in->sides != 0 && (in->sides < 3 || in->sides > HX_FDP_MAX_SIDES)))
     return HX_ERR_BAD_PARAMETER;

@@ -17,7 +17,11 @@
  * Conventions (as hexgen.h): body frame (origin at the platform CoG, z up when level), SI units,
  * leg-major arrays. For every leg j, with x_j = FK(q_j) its foot position and xd_j = J_j qd_j:
  *     xdd*_j = xdd_d + kv (xd_d - xd_j) + kp (x_d - x_j)                         (Eq. 36)
- *     qdd*_j = J_j^+ (xdd*_j - Jdot_j qd_j)     J^+ = J^T (J J^T)^-1 (= J^-1 for 3 joints)
+ *     qdd*_j = J_j^+ (xdd*_j - Jdot_j qd_j) + (I - J_j^+ J_j) z_j     J^+ = J^T (J J^T)^-1 (= J^-1 for 3 joints)
+ *     z_j = posture_kp (q_posture_j - q_j) - posture_kv qd_j                 (legs of more than 3 joints)
+ * The second term acts only in the leg's null space (joint motion that leaves the foot where it is): it
+ * holds a redundant leg near a posture instead of letting its free joints drift; with q_posture = NULL
+ * or 3-joint legs it is absent.
  * With platform_servo = 1, a supporting foot cannot follow its own correction c_j = kv (xd_d - xd) + kp (x_d - x): it stands on
  * the ground, so the platform moves instead. The step adds to the planned platform motion the linear
  * and angular acceleration (a, alpha) that fit a + alpha x x_j = -c_j over the supporting feet (least
@@ -64,6 +68,9 @@ typedef struct {
   int platform_servo;           /* 1: supporting feet's corrections move the platform (see above);
                                  * 0: every leg on its own, the paper's decoupled form (a platform whose
                                  * motion is imposed, e.g. a test bench or the model plant) */
+  const hx_real *q_posture;     /* [HX_NUM_JOINTS] posture the null space of legs with more than 3 joints is
+                                 * pulled to (rad); NULL: no null-space term (ignored for 3-joint legs) */
+  hx_real posture_kp, posture_kv;  /* null-space posture gains (1/s^2, 1/s), >= 0 */
 } hx_control_input;
 
 typedef struct {
@@ -100,7 +107,7 @@ typedef struct {
  *   HX_OK                    every output valid;
  *   HX_ERR_NULL, HX_ERR_NONFINITE_INPUT, HX_ERR_BAD_PARAMETER (negative gain, transfer outside [0, 1],
  *                            mu <= 0 or > HX_FDP_MU_MAX, damping < 0, f_min < 0, sides not 0 or 3..HX_FDP_MAX_SIDES,
- *                            a tau_max <= 0, platform_servo not 0 or 1, masks naming legs that do not exist,
+ *                            a tau_max <= 0, platform_servo not 0 or 1, a negative posture gain, masks naming legs that do not exist,
  *                            fixed feet that do not support -- all checked whatever the contact mask) or
  *                            HX_ERR_NONFINITE_OUTPUT (any output would not be finite): outputs zeroed, tau = 0;
  *   otherwise the first degradation met, with tau finite, within limits and safe to apply:

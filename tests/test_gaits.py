@@ -15,6 +15,7 @@ from lxml import etree
 
 from hexgen.build.model import build_model
 from hexgen.check.control_reference import G, reference_step
+from hexgen.check.reference import RobotReference
 from hexgen.control.gait_table import GaitError, PhaseTableSchedule, custom_table, standard_table
 from hexgen.control.stability import convex_hull, least_norm_offset, margin
 from hexgen.description import DescriptionError, load_robot
@@ -215,14 +216,16 @@ def test_control_step_for_every_mask_of_three_or_more_feet(which, request):
     masks = [c for k in range(3, L + 1) for c in combinations(range(L), k)]
     compared = 0
     for contact in masks:
-        for _ in range(3):
+        for trial in range(3):
             q = stand + rng.uniform(-0.1, 0.1, L * n)
             qd = rng.uniform(-0.1, 0.1, L * n)
             x = np.concatenate([lib.leg_fk(j, q[n * j:n * j + n]) for j in range(L)])
             x_d, xd_d, xdd_d = x + rng.uniform(-0.003, 0.003, 3 * L), rng.uniform(-0.03, 0.03, 3 * L), rng.uniform(-0.1, 0.1, 3 * L)
-            out = lib.control_step(q, qd, x_d, xd_d, xdd_d, G, 400.0, 40.0, contact, 0.6)
+            # every other trial with the null-space posture term (it acts only on legs of more than 3 joints)
+            posture = dict(q_posture=stand + rng.uniform(-0.2, 0.2, L * n), posture_kp=100.0, posture_kv=20.0) if trial % 2 else {}
+            out = lib.control_step(q, qd, x_d, xd_d, xdd_d, G, 400.0, 40.0, contact, 0.6, **posture)
             want = reference_step(robot, q, qd, x_d, xd_d, xdd_d, 400.0, 40.0, list(contact), 0.6, np.zeros(3),
-                                  np.zeros(3), np.zeros(3), True)
+                                  np.zeros(3), np.zeros(3), True, **posture)
             if want is None:
                 assert out.status == 8
                 continue
@@ -232,6 +235,31 @@ def test_control_step_for_every_mask_of_three_or_more_feet(which, request):
                 np.testing.assert_allclose(getattr(out, key), want[key], atol=tol, err_msg=f"{contact} {key}")
             np.testing.assert_allclose(out.tau, np.clip(want["tau"], -_tau_max(robot), _tau_max(robot)), atol=1e-6)
     assert compared >= len(masks)
+
+
+def test_posture_term_moves_only_the_null_space(quadruped):
+    """The 4-joint legs' posture term changes qdd but not the foot accelerations J qdd, pulls the joints
+    towards the posture, and a negative gain or a non-finite posture is refused."""
+    robot, _, lib = quadruped
+    L, n = robot.num_legs, robot.leg_dof
+    rng = np.random.default_rng(5)
+    stand = np.array([float(jt.stand.radians) for leg in robot.legs for jt in leg.model.joints])
+    q, qd = stand + rng.uniform(-0.1, 0.1, L * n), np.zeros(L * n)
+    x = np.concatenate([lib.leg_fk(j, q[n * j:n * j + n]) for j in range(L)])
+    args = (q, qd, x, np.zeros(3 * L), np.zeros(3 * L), G, 400.0, 40.0, range(L), 0.6)
+    plain = lib.control_step(*args)
+    pulled = lib.control_step(*args, q_posture=stand, posture_kp=100.0, posture_kv=20.0)
+    assert plain.status in (0, 13) and pulled.status in (0, 13)
+    ref = RobotReference(robot)
+    for j, leg in enumerate(ref.legs):
+        s = slice(n * j, n * j + n)
+        J = leg.jacobian(q[s])
+        dq = pulled.qdd[s] - plain.qdd[s]
+        assert np.abs(J @ dq).max() < 1e-9
+        assert np.linalg.norm(dq) > 1e-3 and dq @ (stand[s] - q[s]) > 0
+    bad = dict(q_posture=stand, posture_kp=-1.0, posture_kv=0.0)
+    assert lib.control_step(*args, **bad).status == 9
+    assert lib.control_step(*args, q_posture=np.full(L * n, np.nan)).status == 3
 
 
 def test_two_feet_give_a_status_or_a_balanced_answer(a1):
@@ -297,6 +325,21 @@ def test_imported_quadruped_crawls_in_mujoco_from_its_urdf(which, config, reques
     x_end = result.log["body_p"][-1, 0]
     assert x_end > 0.2                                                   # it went somewhere: 25 cm planned
     assert min(result.info["planned_stability_margin_m"].values()) >= sc.stability_margin - 1e-6
+
+
+def test_project_quadruped_with_4_joint_legs_crawls_in_mujoco(quadruped, tmp_path):
+    """The 4-joint legs walk with the null-space posture term holding their free joint (targets as the issue's)."""
+    robot, _, lib = quadruped
+    sc = _scenario("crawl_quadruped.toml", duration=16.0, cycles=4, end=(0.2, 0.0))
+    result = simulate(robot, sc, "mujoco", tmp_path, quiet=True, controller_lib=lib)
+    assert result.outcome == "completed", result.message
+    fig = _walk_figures(result, robot, sc)
+    assert fig["cross_track"] <= 0.01 and fig["slip"] <= 0.002 and fig["force"] <= 0.10 and fig["tilt"] < 2.0
+    assert np.all(fig["peak"] <= _tau_max(robot) * (1 + 1e-9))
+    lower = np.array([float(jt.lower.radians) for leg in robot.legs for jt in leg.model.joints])
+    upper = np.array([float(jt.upper.radians) for leg in robot.legs for jt in leg.model.joints])
+    assert np.all(result.log["q"] >= lower - 1e-3) and np.all(result.log["q"] <= upper + 1e-3)
+    assert result.log["body_p"][-1, 0] > 0.15
 
 
 @pytest.mark.parametrize("config", ["wave_paper.toml", "ripple_paper.toml"])

@@ -96,6 +96,8 @@ static int fw_run(const hx_vector *v, hx_real *out) {
       in.f_min = 0;
       in.damping = 0;
       in.platform_servo = 1;
+      in.q_posture = NULL;
+      in.posture_kp = in.posture_kv = 0;
       status = hx_control_step(&in, &control_out, &control_work);
       for (k = 0; k < N; ++k) out[k] = control_out.tau[k];
       for (k = 0; k < L; ++k) out[N + k] = control_out.f[k];

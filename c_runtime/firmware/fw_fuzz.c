@@ -110,6 +110,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       in.transfer = x[200]; in.f_prev = x + 201; in.mu = x[220];
       in.tau_max = (data[1] & 0x40) ? x + 221 : NULL;
       in.sides = (int)(data[1] % 10); in.f_min = x[240]; in.damping = x[241]; in.platform_servo = data[1] & 1;
+      in.q_posture = (data[1] & 0x20) ? x + 150 : NULL; in.posture_kp = x[242]; in.posture_kv = x[243];
       status = hx_control_step(&in, &res, &control_work);
       /* every status but the fatal ones leaves torques to apply: they must be finite */
       if (status != HX_ERR_NULL && status != HX_ERR_NONFINITE_INPUT && status != HX_ERR_BAD_PARAMETER &&

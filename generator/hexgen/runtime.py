@@ -56,7 +56,8 @@ def _control_structs(num_legs: int, num_joints: int, real):
                     ("omega", ptr), ("domega", ptr), ("accel", ptr), ("wrench_ext", ptr), ("kp", ptr), ("kv", ptr),
                     ("contact_mask", ctypes.c_uint), ("fixed_mask", ctypes.c_uint), ("transfer", real),
                     ("f_prev", ptr), ("mu", real), ("tau_max", ptr), ("sides", ctypes.c_int), ("f_min", real),
-                    ("damping", real), ("platform_servo", ctypes.c_int)]
+                    ("damping", real), ("platform_servo", ctypes.c_int), ("q_posture", ptr),
+                    ("posture_kp", real), ("posture_kv", real)]
 
     class Output(ctypes.Structure):
         _fields_ = [("tau", real * num_joints), ("f", real * (3 * num_legs)), ("x", real * (3 * num_legs)),
@@ -239,7 +240,8 @@ class HexgenLibrary:
 
     def control_step(self, q, qd, x_d, xd_d, xdd_d, gravity, kp, kv, contact, mu, *, omega=(0, 0, 0),
                      domega=(0, 0, 0), accel=(0, 0, 0), wrench_ext=None, fixed=(), transfer=1.0, f_prev=None,
-                     tau_max=None, sides=0, f_min=0.0, damping=0.0, platform_servo=True) -> ControlResult:
+                     tau_max=None, sides=0, f_min=0.0, damping=0.0, platform_servo=True, q_posture=None,
+                     posture_kp=0.0, posture_kv=0.0) -> ControlResult:
         """hx_control_step (hx_control.h). ``contact``/``fixed``: leg indices or int masks; kp, kv scalars or
         one per foot axis. Returns a ControlResult whatever the status."""
         L, N = self.num_legs, self.num_joints
@@ -250,12 +252,14 @@ class HexgenLibrary:
             ("q", q, N), ("qd", qd, N), ("x_d", x_d, 3 * L), ("xd_d", xd_d, 3 * L), ("xdd_d", xdd_d, 3 * L),
             ("gravity", gravity, 3), ("omega", omega, 3), ("domega", domega, 3), ("accel", accel, 3),
             ("wrench_ext", wrench_ext, 6), ("kp", np.broadcast_to(kp, (3 * L,)), 3 * L),
-            ("kv", np.broadcast_to(kv, (3 * L,)), 3 * L), ("f_prev", f_prev, 3 * L), ("tau_max", tau_max, N))}
+            ("kv", np.broadcast_to(kv, (3 * L,)), 3 * L), ("f_prev", f_prev, 3 * L), ("tau_max", tau_max, N),
+            ("q_posture", q_posture, N))}
         ptr = {k: (None if v is None else v.ctypes.data_as(self._ptr)) for k, v in keep.items()}
         inp = self._control_input(ptr["q"], ptr["qd"], ptr["x_d"], ptr["xd_d"], ptr["xdd_d"], ptr["gravity"],
                                   ptr["omega"], ptr["domega"], ptr["accel"], ptr["wrench_ext"], ptr["kp"], ptr["kv"],
                                   mask(contact), mask(fixed), float(transfer), ptr["f_prev"], float(mu),
-                                  ptr["tau_max"], int(sides), float(f_min), float(damping), int(platform_servo))
+                                  ptr["tau_max"], int(sides), float(f_min), float(damping), int(platform_servo),
+                                  ptr["q_posture"], float(posture_kp), float(posture_kv))
         out = self._control_output()
         status = self._lib.hx_control_step(ctypes.byref(inp), ctypes.byref(out), self._control_work)
         return ControlResult(status, out)

@@ -15,9 +15,11 @@ from .reference import RobotReference
 G = np.array([0.0, 0.0, -9.81])
 
 
-def reference_step(robot, q, qd, x_d, xd_d, xdd_d, kp, kv, contact, mu, accel, domega, omega, servo, f_min=0.0, g=G):
+def reference_step(robot, q, qd, x_d, xd_d, xdd_d, kp, kv, contact, mu, accel, domega, omega, servo, f_min=0.0, g=G,
+                   q_posture=None, posture_kp=0.0, posture_kv=0.0):
     """Returns dict(x, xd, qdd, accel, domega, wrench, f, tau) (tau before clamping), or None when
-    quadprog finds the force distribution infeasible."""
+    quadprog finds the force distribution infeasible. With q_posture, legs of more than 3 joints add
+    the null-space term (I - J^+ J) z, z = posture_kp (q_posture - q) - posture_kv qd, J^+ by numpy.linalg.pinv."""
     ref = RobotReference(robot)
     n, L = robot.leg_dof, robot.num_legs
     x, xd, qdd, corr, J = [], [], [], [], []
@@ -28,7 +30,12 @@ def reference_step(robot, q, qd, x_d, xd_d, xdd_d, kp, kv, contact, mu, accel, d
         v = Jj @ qd[s]
         c = kv * (xd_d[3 * j:3 * j + 3] - v) + kp * (x_d[3 * j:3 * j + 3] - p)
         r = xdd_d[3 * j:3 * j + 3] + c - leg.contact_acceleration(q[s], qd[s], np.zeros(n))
-        qdd.append(np.linalg.pinv(Jj) @ r)
+        Jp = np.linalg.pinv(Jj)
+        qdd_j = Jp @ r
+        if q_posture is not None and n > 3:
+            z = posture_kp * (np.asarray(q_posture)[s] - q[s]) - posture_kv * qd[s]
+            qdd_j = qdd_j + (np.eye(n) - Jp @ Jj) @ z
+        qdd.append(qdd_j)
         x.append(p), xd.append(v), corr.append(c), J.append(Jj)
     a, alpha = np.array(accel, float), np.array(domega, float)
     if servo and contact:

@@ -53,6 +53,7 @@ class Scenario:
     phases: tuple = ()                    # custom gaits: ((leg name, lift fraction), ...)
     stability_margin: float = 0.0         # m, least planned CoG / ZMP distance inside the support polygon
     stand: tuple = ()                     # (("LEG.JOINT" pattern, rad), ...) standing posture overrides
+    posture_natural_frequency: float = 10.0   # rad/s, null-space pull to the stand posture (legs of > 3 joints)
 
     @property
     def kp_kv(self) -> tuple[float, float, float, float]:
@@ -69,7 +70,7 @@ _SECTIONS = {
     "gait": (("duration", "cycles"), ("six_support_fraction", "transfer", "step_height", "kind", "transfer_fraction",
                                       "duty_factor", "phases", "stability_margin")),
     "body": (("height",), ("stand",)),
-    "control": (("rate", "natural_frequency", "damping_ratio"), ("stance_natural_frequency",)),
+    "control": (("rate", "natural_frequency", "damping_ratio"), ("stance_natural_frequency", "posture_natural_frequency")),
     "force_distribution": (("mu",), ("pyramid_sides", "f_min")),
     "terrain": (("kind",), ("amplitude", "wavelength", "seed")),
     "simulation": (("timestep",), ("foot_radius", "initial_joint_error", "mass_mismatch", "length_mismatch", "max_tilt")),
@@ -130,6 +131,7 @@ def load_scenario(path: str | Path) -> Scenario:
         natural_frequency=omega,
         stance_natural_frequency=f("control", "stance_natural_frequency", "angular_velocity", omega, positive=True),
         damping_ratio=number("control", "damping_ratio", 1.0, 0.1, 10.0),
+        posture_natural_frequency=f("control", "posture_natural_frequency", "angular_velocity", 10.0, nonnegative=True),
         mu_plan=number("force_distribution", "mu", 0.5, 0.01, 10.0),
         pyramid_sides=number("force_distribution", "pyramid_sides", 4, 3, 8, integer=True),
         f_min=f("force_distribution", "f_min", "force", 0.0, nonnegative=True),
@@ -185,7 +187,8 @@ def check_scenario(sc: Scenario) -> None:
         fail("simulation.timestep", f"the control period {period:g} s is not a whole number of timesteps",
              "pick a timestep that divides 1 / control.rate, e.g. 0.5 ms at 1 kHz")
     nyquist = math.pi * sc.control_rate
-    for key, w in (("natural_frequency", sc.natural_frequency), ("stance_natural_frequency", sc.stance_natural_frequency)):
+    for key, w in (("natural_frequency", sc.natural_frequency), ("stance_natural_frequency", sc.stance_natural_frequency),
+                   ("posture_natural_frequency", sc.posture_natural_frequency)):
         if w > 0.2 * nyquist:
             fail(f"control.{key}", f"{w:g} rad/s is too fast for a {sc.control_rate:g} Hz loop",
                  f"keep omega_n below {0.2 * nyquist:.0f} rad/s (a fifth of the loop's Nyquist frequency)")

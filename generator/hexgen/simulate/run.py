@@ -19,7 +19,7 @@ import numpy as np
 from ..control.joint_space import joint_state
 from ..control.stability import convex_hull, loaded_legs, margin
 from .plants import ModelPlant, make_mujoco_plant
-from .setup import build_library, check_reachable, check_stability, make_plan, mismatched
+from .setup import build_library, check_reachable, check_stability, make_plan, mismatched, stand_pose
 from .terrain import Terrain
 
 FATAL = {1: "null pointer", 3: "non-finite input", 6: "non-finite output", 9: "bad parameter"}
@@ -103,6 +103,11 @@ def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quie
     frame_every = max(1, int(round(scenario.control_rate / animate_fps))) if renderer else 0
 
     kp_sw, kv_sw, kp_st, kv_st = scenario.kp_kv
+    # legs of more than 3 joints: their null space (joint motion that leaves the foot in place) is pulled to
+    # the stand posture, else nothing holds it and the joints drift
+    wp = scenario.posture_natural_frequency
+    posture = dict(q_posture=stand_pose(robot, scenario.stand, scenario.source), posture_kp=wp * wp,
+                   posture_kv=2 * scenario.damping_ratio * wp) if n > 3 and wp > 0 else {}
     servo = plant == "mujoco"   # the model plant imposes the platform motion: legs are controlled on their own
     steps = int(round(scenario.duration / period))
     names = ("t", "q", "qd", "tau", "f_plan", "f_meas", "body_p", "body_p_d", "body_R", "feet", "feet_d",
@@ -147,7 +152,7 @@ def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quie
                 return lib.control_step(st.q, st.qd, x_d, xd_d, xdd_d, g_body, kp, kv, ph.contact_mask,
                                         scenario.mu_plan, omega=st.body_omega, accel=a_body, fixed=fixed,
                                         transfer=ref.transfer, f_prev=f_prev, sides=scenario.pyramid_sides,
-                                        f_min=f_min, platform_servo=servo)
+                                        f_min=f_min, platform_servo=servo, **posture)
             if ph.index != phase_index:   # entering a phase: latch the forces its fixed feet follow
                 phase_index = ph.index
                 if ph.kind == "load":     # the landing foot's share of a free solve, reached by (1 - s) f
