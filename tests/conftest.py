@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.metadata
 import os
 import shutil
 from pathlib import Path
@@ -31,6 +32,50 @@ def paper(tmp_path_factory):
 @pytest.fixture(scope="session")
 def quadruped(tmp_path_factory):
     return build_library(QUADRUPED, tmp_path_factory.mktemp("quadruped"))
+
+
+# Every legged robot of example-robot-data whose legs are serial revolute chains (the others have arms,
+# heads or a branching torso: they import with --legs, see test_limbs_that_are_not_legs).
+REAL_ROBOTS = {
+    "a1": "a1_description/urdf/a1.urdf",
+    "anymal_b": "anymal_b_simple_description/robots/anymal.urdf",
+    "anymal_c": "anymal_c_simple_description/urdf/anymal.urdf",
+    "b1": "b1_description/urdf/b1.urdf",
+    "bolt": "bolt_description/robots/bolt.urdf",
+    "go1": "go1_description/urdf/go1.urdf",
+    "go2": "go2_description/urdf/go2.urdf",
+    "hyq": "hyq_description/robots/hyq_no_sensors.urdf",
+    "laikago": "laikago_description/urdf/laikago.urdf",
+    "quadruped": "quadruped_description/urdf/quadruped.urdf",
+    "solo8": "solo_description/robots/solo.urdf",
+    "solo12": "solo_description/robots/solo12.urdf",
+}
+
+
+def robots_folder() -> Path:
+    """The URDFs of the installed example-robot-data package (test data from the package index)."""
+    return Path(importlib.metadata.distribution("example-robot-data").locate_file("cmeel.prefix/share/example-robot-data/robots"))
+
+
+def _imported(tmp_path_factory, name):
+    """(robot, generated folder, library) of a real robot imported by `hexgen import` from its URDF."""
+    from hexgen.cli import main
+    folder = tmp_path_factory.mktemp(name)
+    toml = folder / f"{name}.toml"
+    assert main(["import", str(robots_folder() / REAL_ROBOTS[name]), "-o", str(toml), "-q"]) == 0
+    robot = load_robot(toml)
+    return (robot, *build_model(robot, folder / "lib"))
+
+
+@pytest.fixture(scope="session")
+def a1(tmp_path_factory):
+    """Unitree A1 imported from example-robot-data's URDF."""
+    return _imported(tmp_path_factory, "a1")
+
+
+@pytest.fixture(scope="session")
+def solo12(tmp_path_factory):
+    return _imported(tmp_path_factory, "solo12")
 
 
 @pytest.fixture(params=["paper", "quadruped"])

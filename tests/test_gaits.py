@@ -6,26 +6,25 @@ compiles from their *original* URDF — with the targets computed here from what
 from __future__ import annotations
 
 import math
-from dataclasses import replace
+import subprocess
+import sys
 from itertools import combinations
 
 import numpy as np
 import pytest
-from lxml import etree
 
-from hexgen.build.model import build_model
 from hexgen.check.control_reference import G, reference_step
 from hexgen.check.reference import RobotReference
 from hexgen.control.gait_table import GaitError, PhaseTableSchedule, custom_table, standard_table
 from hexgen.control.stability import convex_hull, least_norm_offset, margin
-from hexgen.description import DescriptionError, load_robot
+from hexgen.description import DescriptionError
 from hexgen.description.scenario import load_scenario
 from hexgen.simulate import simulate
 from hexgen.simulate.setup import PlanError, make_plan
 from hexgen.simulate.terrain import Terrain
 
-from conftest import CONFIGS
-from test_urdf_import import REAL_ROBOTS, robots_folder
+from conftest import CONFIGS, ROOT, hexgen_cli_env, require_system
+from walking_helpers import scenario_of, tau_max_of, urdf_efforts, walk_figures
 
 # standing feet (x forward, y left) of a generic hexapod and quadruped, robot order as in a description
 HEXAPOD = [(0.2, 0.15), (0.0, 0.2), (-0.2, 0.15), (0.2, -0.15), (0.0, -0.2), (-0.2, -0.15)]   # L1 L2 L3 R1 R2 R3
@@ -121,9 +120,6 @@ def test_margin_and_least_norm_offset_against_plain_geometry():
         assert np.linalg.norm(d) <= np.linalg.norm(best) + 1e-9
 
 
-def _scenario(name, **changes):
-    return replace(load_scenario(CONFIGS / name), **changes)
-
 
 def _triangle_margin(p, corners):
     """Signed distance of p inside a convex polygon, written from the half-planes (no hull code shared)."""
@@ -137,29 +133,9 @@ def _triangle_margin(p, corners):
     return out
 
 
-def _imported(tmp_path_factory, name):
-    """(robot, generated folder, library) of a real robot imported by `hexgen import` from its URDF."""
-    from hexgen.cli import main
-    folder = tmp_path_factory.mktemp(name)
-    toml = folder / f"{name}.toml"
-    assert main(["import", str(robots_folder() / REAL_ROBOTS[name]), "-o", str(toml), "-q"]) == 0
-    robot = load_robot(toml)
-    return (robot, *build_model(robot, folder / "lib"))
-
-
-@pytest.fixture(scope="module")
-def a1(tmp_path_factory):
-    return _imported(tmp_path_factory, "a1")
-
-
-@pytest.fixture(scope="module")
-def solo12(tmp_path_factory):
-    return _imported(tmp_path_factory, "solo12")
-
-
 def test_crawl_plan_keeps_the_cog_inside_the_loaded_feet(a1):
     robot, _, lib = a1
-    sc = _scenario("crawl_a1.toml")
+    sc = scenario_of("crawl_a1.toml")
     plan = make_plan(robot, sc, lib, Terrain("flat"))
     worst = np.inf
     for t in np.arange(0.0, sc.duration, 0.05):
@@ -177,16 +153,16 @@ def test_bad_gaits_are_refused_before_anything_runs(a1):
     robot, _, lib = a1
     flat = Terrain("flat")
     with pytest.raises(DescriptionError, match="gait.kind"):
-        make_plan(robot, _scenario("crawl_a1.toml", gait="tripod"), lib, flat)
+        make_plan(robot, scenario_of("crawl_a1.toml", gait="tripod"), lib, flat)
     with pytest.raises(DescriptionError, match="gait.kind.*ripple"):
-        make_plan(robot, _scenario("crawl_a1.toml", gait="ripple"), lib, flat)
+        make_plan(robot, scenario_of("crawl_a1.toml", gait="ripple"), lib, flat)
     with pytest.raises(DescriptionError, match="gait.phases.L1"):
-        make_plan(robot, _scenario("crawl_a1.toml", gait="custom", duty_factor=0.8,
+        make_plan(robot, scenario_of("crawl_a1.toml", gait="custom", duty_factor=0.8,
                                    phases=(("L1", 0.0), ("FL", 0.25), ("RR", 0.5), ("RL", 0.75))), lib, flat)
     with pytest.raises(DescriptionError, match="body.stand.nothing"):
-        make_plan(robot, _scenario("crawl_a1.toml", stand=(("nothing.*", 0.1),)), lib, flat)
+        make_plan(robot, scenario_of("crawl_a1.toml", stand=(("nothing.*", 0.1),)), lib, flat)
     with pytest.raises(PlanError, match="stability_margin"):
-        make_plan(robot, _scenario("crawl_a1.toml", stability_margin=0.2), lib, flat)
+        make_plan(robot, scenario_of("crawl_a1.toml", stability_margin=0.2), lib, flat)
 
 
 def test_scenario_file_gait_fields(tmp_path):
@@ -199,10 +175,6 @@ def test_scenario_file_gait_fields(tmp_path):
         p.write_text(text.replace(old, new, 1))
         with pytest.raises(DescriptionError, match=field.replace(".", r"\.")):
             load_scenario(p)
-
-
-def _tau_max(robot):
-    return np.array([float(jt.torque_max) for leg in robot.legs for jt in leg.model.joints])
 
 
 @pytest.mark.parametrize("which", ["quadruped", "a1"])
@@ -233,7 +205,7 @@ def test_control_step_for_every_mask_of_three_or_more_feet(which, request):
             assert out.status in (0, 13), lib.status_string(out.status)
             for key, tol in (("x", 1e-12), ("qdd", 1e-7), ("wrench", 1e-8), ("f", 1e-6)):
                 np.testing.assert_allclose(getattr(out, key), want[key], atol=tol, err_msg=f"{contact} {key}")
-            np.testing.assert_allclose(out.tau, np.clip(want["tau"], -_tau_max(robot), _tau_max(robot)), atol=1e-6)
+            np.testing.assert_allclose(out.tau, np.clip(want["tau"], -tau_max_of(robot), tau_max_of(robot)), atol=1e-6)
     assert compared >= len(masks)
 
 
@@ -276,51 +248,21 @@ def test_two_feet_give_a_status_or_a_balanced_answer(a1):
         assert np.all(np.isfinite(out.tau))
 
 
-def _urdf_efforts(robot):
-    """Effort limits read straight from the original URDF by joint name."""
-    root = etree.parse(robot.urdf.file).getroot()
-    effort = {j.get("name"): float(j.find("limit").get("effort")) for j in root.findall("joint") if j.find("limit") is not None}
-    return np.array([effort[name] for leg in robot.legs for name in robot.urdf.leg(leg.name).joints])
-
-
-def _walk_figures(result, robot, sc):
-    """The issue's targets from the MuJoCo log, computed here."""
-    log = result.log
-    t = log["t"]
-    start, end = np.array(sc.start), np.array(sc.end)
-    u = (end - start) / np.linalg.norm(end - start)
-    normal = np.array([-u[1], u[0]])
-    lateral = (log["body_p"][:, :2] - log["body_p_d"][:, :2]) @ normal
-    slips, dz, ref = [], [], []
-    period = 1.0 / sc.control_rate
-    for j, stances in enumerate(result.info["stances"]):
-        for (t0, t1) in stances:
-            idx = np.nonzero((t >= t0 + (0.05 if t0 > 0 else 0)) & (t < t1))[0]
-            if len(idx) == 0:
-                continue
-            slid = np.cumsum(log["sliding_v"][idx, j, :2], axis=0) * period
-            slips.append(np.linalg.norm(slid, axis=1).max())
-            dz.append(log["f_meas"][idx, j, 2] - log["f_plan"][idx, j, 2])
-            ref.append(log["f_plan"][idx, j, 2])
-    dz, ref = np.concatenate(dz), np.concatenate(ref)
-    return dict(cross_track=float(np.sqrt(np.mean(lateral ** 2))), slip=float(max(slips)),
-                force=float(np.sqrt(np.mean(dz ** 2)) / np.sqrt(np.mean(ref ** 2))),
-                peak=np.abs(log["tau"]).max(axis=0), tilt=float(np.degrees(np.arccos(log["body_R"][:, 2, 2].min()))))
 
 
 @pytest.mark.parametrize("which,config", [("a1", "crawl_a1.toml"), ("solo12", "crawl_solo12.toml")])
 def test_imported_quadruped_crawls_in_mujoco_from_its_urdf(which, config, request, tmp_path):
     robot, _, lib = request.getfixturevalue(which)
-    sc = _scenario(config, duration=18.0, cycles=4, end=(0.25, 0.0))   # a quarter of the 1 m crawl
+    sc = scenario_of(config, duration=18.0, cycles=4, end=(0.25, 0.0))   # a quarter of the 1 m crawl
     result = simulate(robot, sc, "mujoco", tmp_path, quiet=True, controller_lib=lib)
     assert result.outcome == "completed", result.message
     xml = (tmp_path / "robot.xml").read_text()
     assert robot.urdf.base_link in xml and "hexgen_foot_" in xml        # MuJoCo's own compile of the URDF
-    fig = _walk_figures(result, robot, sc)
+    fig = walk_figures(result, robot, sc)
     assert fig["cross_track"] <= 0.01
     assert fig["slip"] <= 0.002
     assert fig["force"] <= 0.10
-    assert np.all(fig["peak"] <= _urdf_efforts(robot) * (1 + 1e-9))
+    assert np.all(fig["peak"] <= urdf_efforts(robot) * (1 + 1e-9))
     assert fig["tilt"] < 2.0
     x_end = result.log["body_p"][-1, 0]
     assert x_end > 0.2                                                   # it went somewhere: 25 cm planned
@@ -330,12 +272,12 @@ def test_imported_quadruped_crawls_in_mujoco_from_its_urdf(which, config, reques
 def test_project_quadruped_with_4_joint_legs_crawls_in_mujoco(quadruped, tmp_path):
     """The 4-joint legs walk with the null-space posture term holding their free joint (targets as the issue's)."""
     robot, _, lib = quadruped
-    sc = _scenario("crawl_quadruped.toml", duration=16.0, cycles=4, end=(0.2, 0.0))
+    sc = scenario_of("crawl_quadruped.toml", duration=16.0, cycles=4, end=(0.2, 0.0))
     result = simulate(robot, sc, "mujoco", tmp_path, quiet=True, controller_lib=lib)
     assert result.outcome == "completed", result.message
-    fig = _walk_figures(result, robot, sc)
+    fig = walk_figures(result, robot, sc)
     assert fig["cross_track"] <= 0.01 and fig["slip"] <= 0.002 and fig["force"] <= 0.10 and fig["tilt"] < 2.0
-    assert np.all(fig["peak"] <= _tau_max(robot) * (1 + 1e-9))
+    assert np.all(fig["peak"] <= tau_max_of(robot) * (1 + 1e-9))
     lower = np.array([float(jt.lower.radians) for leg in robot.legs for jt in leg.model.joints])
     upper = np.array([float(jt.upper.radians) for leg in robot.legs for jt in leg.model.joints])
     assert np.all(result.log["q"] >= lower - 1e-3) and np.all(result.log["q"] <= upper + 1e-3)
@@ -345,11 +287,32 @@ def test_project_quadruped_with_4_joint_legs_crawls_in_mujoco(quadruped, tmp_pat
 @pytest.mark.parametrize("config", ["wave_paper.toml", "ripple_paper.toml"])
 def test_hexapod_walks_with_wave_and_ripple(config, paper, tmp_path):
     robot, _, lib = paper
-    sc = _scenario(config, duration=10.0, cycles=1, end=(0.05, 0.15))
+    sc = scenario_of(config, duration=10.0, cycles=1, end=(0.05, 0.15))
     result = simulate(robot, sc, "mujoco", tmp_path, quiet=True, controller_lib=lib)
     assert result.outcome == "completed", result.message
-    fig = _walk_figures(result, robot, sc)
+    fig = walk_figures(result, robot, sc)
     assert fig["cross_track"] <= 0.01 and fig["slip"] <= 0.002 and fig["force"] <= 0.10
-    assert np.all(fig["peak"] <= _tau_max(robot) * (1 + 1e-9))
+    assert np.all(fig["peak"] <= tau_max_of(robot) * (1 + 1e-9))
     swings = {ph.swinging for ph in make_plan(robot, sc, lib, Terrain("flat")).schedule.phases if ph.swinging}
     assert max(len(s) for s in swings) == (1 if config.startswith("wave") else 2)
+
+
+def test_animate_renders_an_imported_quadruped(a1, tmp_path):
+    """--animate on A1 from its URDF: frames of the walking robot (MuJoCo's off-screen renderer, which reads
+    MUJOCO_GL when it is imported: hence a fresh process)."""
+    require_system("libosmesa6")
+    robot, _, _ = a1
+    short = tmp_path / "short.toml"
+    short.write_text((CONFIGS / "crawl_a1.toml").read_text().replace('duration = "36 s"', 'duration = "4.5 s"')
+                     .replace("cycles = 8", "cycles = 1").replace("xy = [1.0, 0]", "xy = [0.03, 0]"))
+    r = subprocess.run([sys.executable, "-m", "hexgen.cli", "simulate", robot.source, "--scenario", str(short),
+                        "--no-plots", "--animate", "--fps", "2", "-q", "-o", str(tmp_path / "out")],
+                       capture_output=True, text=True, env=dict(hexgen_cli_env(), MUJOCO_GL="osmesa"), cwd=ROOT)
+    assert r.returncode == 0, r.stderr + r.stdout
+    from PIL import Image
+    gif = Image.open(tmp_path / "out" / "walk.gif")
+    assert gif.n_frames == 10   # 4.5 s at 2 frames per second, t = 0 included
+    first = np.asarray(gif.convert("RGB"))
+    gif.seek(gif.n_frames - 1)
+    last = np.asarray(gif.convert("RGB"))
+    assert first.shape == (300, 400, 3) and first.std() > 5 and np.abs(last.astype(int) - first).mean() > 0.5

@@ -3,7 +3,6 @@ original file; the round trip with hexgen's own export; bad URDFs get one-line e
 
 from __future__ import annotations
 
-import importlib.metadata
 import re
 import time
 from pathlib import Path
@@ -18,34 +17,11 @@ from hexgen.cli import main
 from hexgen.description import DescriptionError, load_robot
 from hexgen.description.urdf_import import import_urdf
 
-from conftest import PAPER, QUADRUPED
-
-# Every legged robot of example-robot-data whose legs are serial revolute chains (the others have arms,
-# heads or a branching torso: they import with --legs, see test_limbs_that_are_not_legs).
-REAL_ROBOTS = {
-    "a1": "a1_description/urdf/a1.urdf",
-    "anymal_b": "anymal_b_simple_description/robots/anymal.urdf",
-    "anymal_c": "anymal_c_simple_description/urdf/anymal.urdf",
-    "b1": "b1_description/urdf/b1.urdf",
-    "bolt": "bolt_description/robots/bolt.urdf",
-    "go1": "go1_description/urdf/go1.urdf",
-    "go2": "go2_description/urdf/go2.urdf",
-    "hyq": "hyq_description/robots/hyq_no_sensors.urdf",
-    "laikago": "laikago_description/urdf/laikago.urdf",
-    "quadruped": "quadruped_description/urdf/quadruped.urdf",
-    "solo8": "solo_description/robots/solo.urdf",
-    "solo12": "solo_description/robots/solo12.urdf",
-}
-
+from conftest import PAPER, QUADRUPED, REAL_ROBOTS, robots_folder
 
 # MuJoCo compiles these URDFs as they are; it refuses placeholder inertias (1e-6 kg links with a zero
 # moment: ANYmal, B1, Go1, HyQ) and drops the inertia of zero-mass links (Bolt's feet).
 MUJOCO_TAKES = {"a1", "go2", "laikago", "quadruped", "solo8", "solo12"}
-
-
-def robots_folder() -> Path:
-    """The URDFs of the installed example-robot-data package (test data from the package index)."""
-    return Path(importlib.metadata.distribution("example-robot-data").locate_file("cmeel.prefix/share/example-robot-data/robots"))
 
 
 def _import(urdf: Path, out: Path, *extra: str) -> int:

@@ -249,7 +249,7 @@ def main(argv=None) -> int:
     p.add_argument("config", nargs="?", default="configs/hexapod_paper.toml", help="robot description (TOML)")
     p.add_argument("--scenario", default="configs/crawl_paper.toml", help="walking scenario (TOML)")
     p.add_argument("--plant", choices=("model", "mujoco"), default="mujoco")
-    p.add_argument("--terrain", choices=("flat", "uneven", "steps"), help="override the scenario's terrain")
+    p.add_argument("--terrain", choices=("flat", "uneven", "steps", "step"), help="override the scenario's terrain")
     p.add_argument("--duration", type=_seconds, help="override the scenario's duration (s)")
     p.add_argument("--seed", type=_seed, help="override the scenario's seed (terrain, initial errors)")
     p.add_argument("-o", "--output", default="build/sim", help="output folder (default: build/sim)")

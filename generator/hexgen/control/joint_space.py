@@ -32,8 +32,9 @@ class JointState:
         return all(s == "ok" for s in self.status)
 
 
-def leg_joint_state(lib, leg: int, x, xd, xdd, lower=None, upper=None):
-    """(q, qd, qdd, status) of one leg; NaN-free: a failing leg returns zeros and its status."""
+def leg_joint_state(lib, leg: int, x, xd, xdd, lower=None, upper=None, accelerations: bool = True):
+    """(q, qd, qdd, status) of one leg; NaN-free: a failing leg returns zeros and its status (qdd zeros too
+    without ``accelerations``)."""
     n = lib.leg_dof
     zero = np.zeros(n)
     status, (q,) = lib.call("hx_leg_ik", leg, x)
@@ -42,21 +43,25 @@ def leg_joint_state(lib, leg: int, x, xd, xdd, lower=None, upper=None):
     if lower is not None and (np.any(q < np.asarray(lower) - 1e-9) or np.any(q > np.asarray(upper) + 1e-9)):
         return q, zero, zero, "joint limit"
     J = lib.leg_jacobian(leg, q)
-    if np.linalg.cond(J) > SINGULAR_CONDITION:
+    U, sigma, Vt = np.linalg.svd(J, full_matrices=False)   # one SVD for the condition number and J^+
+    if not sigma[-1] > 0 or sigma[0] / sigma[-1] > SINGULAR_CONDITION:
         return q, zero, zero, "singular"
-    J_plus = np.linalg.pinv(J)   # = J^-1 for three joints; the least-norm joint rates for redundant legs
+    J_plus = Vt.T @ (U.T / sigma[:, None])   # = J^-1 for three joints; the least-norm joint rates for redundant legs
     qd = J_plus @ np.asarray(xd, float)
+    if not accelerations:
+        return q, qd, zero, "ok"
     qdd = J_plus @ (np.asarray(xdd, float) - lib.leg_jdot_qd(leg, q, qd))
     return q, qd, qdd, "ok"
 
 
-def joint_state(lib, x, xd, xdd, limits=None) -> JointState:
+def joint_state(lib, x, xd, xdd, limits=None, accelerations: bool = True) -> JointState:
     """All legs (flat, leg-major arrays as in hexgen.h). limits: (lower, upper) per joint, or None."""
     n, L = lib.leg_dof, lib.num_legs
     qs, qds, qdds, st = [], [], [], []
     for j in range(L):
         s3, sn = slice(3 * j, 3 * j + 3), slice(n * j, n * j + n)
         lo, hi = (None, None) if limits is None else (limits[0][sn], limits[1][sn])
-        q, qd, qdd, status = leg_joint_state(lib, j, np.asarray(x)[s3], np.asarray(xd)[s3], np.asarray(xdd)[s3], lo, hi)
+        q, qd, qdd, status = leg_joint_state(lib, j, np.asarray(x)[s3], np.asarray(xd)[s3], np.asarray(xdd)[s3], lo, hi,
+                                              accelerations)
         qs.append(q), qds.append(qd), qdds.append(qdd), st.append(status)
     return JointState(np.concatenate(qs), np.concatenate(qds), np.concatenate(qdds), tuple(st))

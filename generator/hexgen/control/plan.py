@@ -4,9 +4,11 @@ Body: a straight line from start to end in the ground plane with a minimum-jerk 
 run (zero velocity and acceleration at both ends), plus, for the phase-table gaits, the sway that keeps
 CoG and ZMP inside the support polygon (control/stability.py); its height follows the terrain as the
 mean foothold height plus the configured body height, blended with minimum jerk between step
-boundaries. The body stays level with yaw 0.
+boundaries. The body stays level; its yaw turns from 0 to ``yaw`` with the same minimum-jerk profile
+as the path (a turn while walking: the path's ends fix where the CoG goes, the yaw where it faces).
 Footholds: where the body will be halfway through the foot's coming stance, plus the foot's nominal
-offset (its standing position in the body frame), at the terrain height (+ the foot radius: positions
+offset (its standing position in the body frame, turned by the body's yaw then), moved by ``place`` if
+given (e.g. off a step's edge), at the terrain height (+ the foot radius: positions
 are those of the foot sphere's centre). Swing: a cycloid from foothold to foothold with the step
 height above the line joining them. Support feet stay where they landed (world frame).
 """
@@ -35,18 +37,40 @@ class Reference:
     foot_p: np.ndarray              # (L, 3) foot positions (m)
     foot_v: np.ndarray              # (L, 3)
     foot_a: np.ndarray              # (L, 3)
+    body_yaw: tuple = (0.0, 0.0, 0.0)   # (yaw (rad, about world z), its rate (rad/s), its acceleration (rad/s^2))
 
     def in_body(self):
-        """(x_d, xd_d, xdd_d), flat leg-major, body frame (level, yaw 0): foot minus body."""
-        return ((self.foot_p - self.body_p).reshape(-1), (self.foot_v - self.body_v).reshape(-1),
-                (self.foot_a - self.body_a).reshape(-1))
+        """(x_d, xd_d, xdd_d), flat leg-major: foot minus body in the planned body frame (level, turned by the
+        yaw), and the first two time derivatives of those body-frame coordinates (what the legs track)."""
+        psi, w, dw = self.body_yaw
+        R = yaw_matrix(psi)
+        r = (self.foot_p - self.body_p) @ R
+        v = (self.foot_v - self.body_v) @ R - _z_cross(w, r)
+        a = (self.foot_a - self.body_a) @ R - 2 * _z_cross(w, v) - _z_cross(dw, r) - _z_cross(w, _z_cross(w, r))
+        return r.reshape(-1), v.reshape(-1), a.reshape(-1)
+
+
+def _z_cross(w: float, r: np.ndarray) -> np.ndarray:
+    """(0, 0, w) x r for every row of r (L, 3): (-w r_y, w r_x, 0)."""
+    out = np.zeros_like(r)
+    out[:, 0], out[:, 1] = -w * r[:, 1], w * r[:, 0]
+    return out
+
+
+def yaw_matrix(psi: float) -> np.ndarray:
+    """Rotation about world z by psi (rad): body -> world for a level body."""
+    c, s = np.cos(psi), np.sin(psi)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 class Plan:
     def __init__(self, schedule: GaitSchedule, start, end, body_height: float, step_height: float,
                  nominal: np.ndarray, height: Callable[[float, float], float], foot_radius: float,
-                 sway_margin: float | None = None, gravity: float = 9.81, com_offset=None):
+                 sway_margin: float | None = None, gravity: float = 9.81, com_offset=None, yaw: float = 0.0,
+                 place: Callable[[float, float], tuple[float, float]] | None = None):
         self.schedule = schedule
+        self.place = place   # (x, y) -> the foothold actually chosen near it (e.g. away from step edges)
+        self.yaw_total = float(yaw)
         self.start = np.array([start[0], start[1]], dtype=float)
         self.end = np.array([end[0], end[1]], dtype=float)
         self.duration = schedule.duration
@@ -72,8 +96,9 @@ class Plan:
         if self.com_offset is None:
             return np.zeros(2)
         z = self.body(t)[0][2]
-        feet = np.array([self.foot(j, t)[0] for j in range(self.num_legs)]) - np.array([body_xy[0], body_xy[1], z])
-        return np.asarray(self.com_offset(feet.reshape(-1)), float)[:2]
+        R = yaw_matrix(self.yaw(t)[0])
+        feet = (np.array([self.foot(j, t)[0] for j in range(self.num_legs)]) - np.array([body_xy[0], body_xy[1], z])) @ R
+        return (R @ np.asarray(self.com_offset(feet.reshape(-1)), float))[:2]
 
     def _centre(self, t: float, d):
         """(whole-robot CoG xy without the sway d itself, with the legs placed as under sway d; body acceleration)."""
@@ -101,8 +126,17 @@ class Plan:
         T = self.duration
         return self.start + d * s, d * ds / T, d * dds / (T * T)
 
+    def yaw(self, t: float) -> tuple[float, float, float]:
+        """(yaw (rad), rate (rad/s), acceleration (rad/s^2)) of the body at t."""
+        s, ds, dds = min_jerk(t / self.duration)
+        T = self.duration
+        return self.yaw_total * s, self.yaw_total * ds / T, self.yaw_total * dds / (T * T)
+
     def _foothold(self, leg: int, t0: float, t1: float) -> np.ndarray:
-        xy = self.nominal_xy(0.0 if t0 == 0.0 else 0.5 * (t0 + t1))[0] + self.nominal[leg]
+        tm = 0.0 if t0 == 0.0 else 0.5 * (t0 + t1)
+        xy = self.nominal_xy(tm)[0] + yaw_matrix(self.yaw(tm)[0])[:2, :2] @ self.nominal[leg]
+        if self.place is not None:
+            xy = self.place(float(xy[0]), float(xy[1]))
         return np.array([xy[0], xy[1], self.height(xy[0], xy[1]) + self.foot_radius])
 
     def _holding(self, leg: int, t: float) -> np.ndarray:
@@ -138,4 +172,5 @@ class Plan:
         bp, bv, ba = self.body(t)
         feet = [self.foot(j, t) for j in range(self.num_legs)]
         return Reference(t, phase, self.schedule.transfer(t, phase), bp, bv, ba,
-                         np.array([f[0] for f in feet]), np.array([f[1] for f in feet]), np.array([f[2] for f in feet]))
+                         np.array([f[0] for f in feet]), np.array([f[1] for f in feet]), np.array([f[2] for f in feet]),
+                         self.yaw(t))

@@ -15,7 +15,7 @@ from .errors import DescriptionError
 from .loader import _Reader, read_text_file
 from .scenario_gait import read_gait, read_stand
 
-TERRAINS = ("flat", "uneven", "steps")
+TERRAINS = ("flat", "uneven", "steps", "step")
 TRANSFERS = ("cosine", "linear")
 
 
@@ -38,7 +38,7 @@ class Scenario:
     mu_plan: float                        # friction coefficient the force distribution plans with
     pyramid_sides: int
     f_min: float                          # N, least normal force on a supporting foot
-    terrain: str                          # flat, uneven (smooth height field) or steps (tiles)
+    terrain: str                          # flat, uneven (smooth height field), steps (tiles) or step (one, across the path)
     terrain_amplitude: float              # m, peak height of the bumps / tiles
     terrain_wavelength: float             # m, bump size / tile edge
     seed: int
@@ -53,6 +53,7 @@ class Scenario:
     phases: tuple = ()                    # custom gaits: ((leg name, lift fraction), ...)
     stability_margin: float = 0.0         # m, least planned CoG / ZMP distance inside the support polygon
     stand: tuple = ()                     # (("LEG.JOINT" pattern, rad), ...) standing posture overrides
+    yaw: float = 0.0                      # rad, the body's heading change from start to end (about world z)
     posture_natural_frequency: float = 10.0   # rad/s, null-space pull to the stand posture (legs of > 3 joints)
 
     @property
@@ -66,7 +67,7 @@ class Scenario:
 
 
 _SECTIONS = {
-    "path": (("start", "end"), ()),
+    "path": (("start", "end"), ("yaw",)),
     "gait": (("duration", "cycles"), ("six_support_fraction", "transfer", "step_height", "kind", "transfer_fraction",
                                       "duty_factor", "phases", "stability_margin")),
     "body": (("height",), ("stand",)),
@@ -122,6 +123,7 @@ def load_scenario(path: str | Path) -> Scenario:
     omega = f("control", "natural_frequency", "angular_velocity", positive=True)
     sc = Scenario(
         source=str(path), start=point("start"), end=point("end"),
+        yaw=float(rd.angle(t["path"].get("yaw", "0 deg"), "path.yaw").radians),
         duration=f("gait", "duration", "time", positive=True), cycles=number("gait", "cycles", 2, 1, 100, integer=True),
         **read_gait(rd, t["gait"], number), stand=read_stand(rd, t["body"]),
         transfer=choice("gait", "transfer", TRANSFERS, "cosine"),
@@ -176,6 +178,8 @@ def check_scenario(sc: Scenario) -> None:
     length = math.hypot(sc.end[0] - sc.start[0], sc.end[1] - sc.start[1])
     if not length > 0:
         fail("path.end", "the end equals the start", "make path.end differ from path.start (the crawl needs a direction)")
+    if not abs(sc.yaw) <= math.pi:
+        fail("path.yaw", f"{math.degrees(sc.yaw):g} deg is more than half a turn", "turn by at most 180 deg in one run")
     if length > MAX_PATH:
         fail("path.end", f"the path is {length:g} m long (limit {MAX_PATH:g} m)", "plan a shorter crawl")
     period = 1.0 / sc.control_rate

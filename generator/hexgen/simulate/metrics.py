@@ -73,6 +73,10 @@ def compute_metrics(log: dict, info: dict, settle: float = SETTLE) -> dict:
         "body_position_error_m": _stats(body_err),
         "final_position_error_m": float(body_err[-1]),
         "body_tilt_max_deg": float(tilt.max()),
+        # measured heading (about world z) against the plan's turn
+        "yaw_error_max_deg": float(np.degrees(np.abs(np.angle(np.exp(1j * (
+            np.arctan2(log["body_R"][:, 1, 0], log["body_R"][:, 0, 0]) - log["body_yaw_d"]))))).max())
+        if "body_yaw_d" in log else None,
         "joint_error_rad": _stats(q_err),
         "joint_error_rms_per_joint_rad": np.sqrt(np.mean(q_err ** 2, axis=0)).tolist(),
         "peak_torque_Nm": peak.tolist(),
@@ -171,7 +175,8 @@ def format_summary(outcome: str, message: str, m: dict, targets: list[dict]) -> 
         f"  body path: cross-track RMS {mm(m['path_cross_track_vs_plan_m']['rms'])} from the planned path "
         f"({mm(m['path_cross_track_m']['rms'])} from the straight line), max {mm(m['path_cross_track_vs_plan_m']['max'])}; "
         f"vs plan RMS {mm(m['body_position_error_m']['rms'])}, final {mm(m['final_position_error_m'])}; "
-        f"max tilt {m['body_tilt_max_deg']:.2f} deg",
+        f"max tilt {m['body_tilt_max_deg']:.2f} deg"
+        + ("" if m.get("yaw_error_max_deg") is None else f", heading error max {m['yaw_error_max_deg']:.2f} deg"),
         f"  joint error: RMS {math.degrees(m['joint_error_rad']['rms']):.3f} deg, max {math.degrees(m['joint_error_rad']['max']):.3f} deg",
         f"  peak torque: {100 * m['peak_torque_over_limit']:.0f} % of the limit",
         f"  foot slip max: {mm(m['foot_slip_max_m'])}" + ("" if m["foot_slip_max_m"] is None else

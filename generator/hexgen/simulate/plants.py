@@ -161,7 +161,9 @@ class MujocoPlant:
             out[leg] += sign * (frame.T @ buf[:3])
             geom = self.foot_geoms[leg]
             self.mj.mj_objectVelocity(m, d, self.mj.mjtObj.mjOBJ_GEOM, geom, vel, 0)   # (angular, linear) at the geom centre
-            slide[leg] = vel[3:] + np.cross(vel[:3], np.array(c.pos) - d.geom_xpos[geom])
+            w, r = vel[:3], np.asarray(c.pos) - d.geom_xpos[geom]   # v + w x r, written out: np.cross costs ~20 us
+            slide[leg] = (vel[3] + w[1] * r[2] - w[2] * r[1], vel[4] + w[2] * r[0] - w[0] * r[2],
+                          vel[5] + w[0] * r[1] - w[1] * r[0])
         return out, slide
 
     def state(self) -> PlantState:

@@ -11,14 +11,16 @@ from __future__ import annotations
 import math
 import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 
 from ..control.joint_space import joint_state
+from ..description import DescriptionError
 from ..control.stability import convex_hull, loaded_legs, margin
 from .plants import ModelPlant, make_mujoco_plant
+from .rolling import RollingFeet
 from .setup import build_library, check_reachable, check_stability, make_plan, mismatched, stand_pose
 from .terrain import Terrain
 
@@ -57,9 +59,13 @@ class _Progress:
 def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quiet: bool = False,
              controller_lib=None, animate_fps: float = 0.0) -> SimulationResult:
     folder = Path(folder)
+    if plant == "model" and scenario.yaw != 0:
+        raise DescriptionError(scenario.source, "path.yaw", "the model plant imposes a body that does not turn",
+                               'simulate the turn with --plant mujoco, or set path.yaw = "0 deg"')
     lib = controller_lib or build_library(robot, folder / "controller", say)
     terrain = Terrain(scenario.terrain, scenario.terrain_amplitude, scenario.terrain_wavelength, scenario.seed,
-                      centre=tuple(0.5 * (np.array(scenario.start) + np.array(scenario.end))))
+                      centre=tuple(0.5 * (np.array(scenario.start) + np.array(scenario.end))),
+                      direction=tuple(np.array(scenario.end) - np.array(scenario.start)))
     plan = make_plan(robot, scenario, lib, terrain)
     say("checking that every planned foot position is reachable")
     check_reachable(robot, plan, lib)
@@ -110,11 +116,13 @@ def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quie
                    posture_kv=2 * scenario.damping_ratio * wp) if n > 3 and wp > 0 else {}
     servo = plant == "mujoco"   # the model plant imposes the platform motion: legs are controlled on their own
     steps = int(round(scenario.duration / period))
+    # MuJoCo's sphere feet roll: the servo holds their contact points (rolling.py); the model plant has no contact
+    rolling = RollingFeet(robot, plan.stances, scenario.foot_radius) if plant == "mujoco" else None
     names = ("t", "q", "qd", "tau", "f_plan", "f_meas", "body_p", "body_p_d", "body_R", "feet", "feet_d",
              "cone_margin", "contact", "sliding_v", "stability_plan", "stability_meas", "status", "fdp_status", "step_ns", "wrench", "residual",
              # the hx_control_step inputs of every period, for replays (benchmarks, firmware vectors)
              "in_x_d", "in_xd_d", "in_xdd_d", "in_gravity", "in_omega", "in_accel", "in_kp", "in_kv", "in_fixed",
-             "in_transfer", "in_f_prev", "in_f_min")
+             "in_transfer", "in_f_prev", "in_f_min", "in_domega", "body_yaw_d")
     log = {k: [] for k in names}
     f_prev = np.zeros(3 * L)
     last_f = None
@@ -127,12 +135,15 @@ def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quie
     try:
         for k in range(steps + 1):
             t = k * period
-            ref = plan.at(t)
             st = sim.state()
+            ref = plan.at(t)
             if not (np.all(np.isfinite(st.q)) and np.all(np.isfinite(st.qd)) and np.all(np.isfinite(st.body_p))):
                 why = getattr(sim, "failure", "")
                 outcome, message = "diverged", f"the plant state became non-finite at t = {t:.3f} s" + (f" ({why})" if why else "")
                 break
+            if rolling is not None:
+                dp, dv, da = rolling.offsets(t, st.q, st.body_R)
+                ref = replace(ref, foot_p=ref.foot_p + dp, foot_v=ref.foot_v + dv, foot_a=ref.foot_a + da)
             tilt = math.acos(max(-1.0, min(1.0, st.body_R[2, 2])))
             if tilt > scenario.max_tilt or st.body_p[2] < ref.body_p[2] - 0.1:
                 outcome, message = "fallen", (f"body tilted {math.degrees(tilt):.1f} deg, {ref.body_p[2] - st.body_p[2]:.3f} m "
@@ -142,6 +153,7 @@ def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quie
             x_d, xd_d, xdd_d = ref.in_body()
             R = st.body_R
             g_body, a_body = R.T @ g_world, R.T @ ref.body_a   # in the measured body frame
+            domega = R.T @ np.array([0.0, 0.0, ref.body_yaw[2]])   # the planned turn's angular acceleration
             kp = np.repeat([kp_st if j in ph.support else kp_sw for j in range(L)], 3)
             kv = np.repeat([kv_st if j in ph.support else kv_sw for j in range(L)], 3)
             # the tripod's arriving feet start unloaded: their least normal force grows as the leaving one's load
@@ -150,7 +162,7 @@ def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quie
 
             def control(fixed, f_prev):
                 return lib.control_step(st.q, st.qd, x_d, xd_d, xdd_d, g_body, kp, kv, ph.contact_mask,
-                                        scenario.mu_plan, omega=st.body_omega, accel=a_body, fixed=fixed,
+                                        scenario.mu_plan, omega=st.body_omega, domega=domega, accel=a_body, fixed=fixed,
                                         transfer=ref.transfer, f_prev=f_prev, sides=scenario.pyramid_sides,
                                         f_min=f_min, platform_servo=servo, **posture)
             if ph.index != phase_index:   # entering a phase: latch the forces its fixed feet follow
@@ -179,7 +191,7 @@ def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quie
                                ("in_x_d", x_d), ("in_xd_d", xd_d), ("in_xdd_d", xdd_d), ("in_gravity", g_body),
                                ("in_omega", st.body_omega), ("in_accel", a_body), ("in_kp", kp), ("in_kv", kv),
                                ("in_fixed", ph.fixed_mask), ("in_transfer", ref.transfer), ("in_f_prev", f_prev.copy()),
-                               ("in_f_min", f_min)):
+                               ("in_f_min", f_min), ("in_domega", domega), ("body_yaw_d", ref.body_yaw[0])):
                 log[key].append(value)
             if out.status in FATAL:
                 outcome, message = "controller error", (f"hx_control_step returned {out.status} "
@@ -202,7 +214,7 @@ def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quie
         progress.close()
     wall = time.perf_counter() - wall0
     # the paper's joint-space trajectory (Fig. 15) of the planned foot states, after the loop: only the plots use it
-    desired = [joint_state(lib, *args) for args in zip(log["in_x_d"], log["in_xd_d"], log["in_xdd_d"])]
+    desired = [joint_state(lib, *args, accelerations=False) for args in zip(log["in_x_d"], log["in_xd_d"], log["in_xdd_d"])]
     log["q_d"], log["qd_d"] = [js.q for js in desired], [js.qd for js in desired]
     arrays = {k: np.array(v) for k, v in log.items()}
     info = {"plant": plant, "terrain": scenario.terrain, "seed": scenario.seed, "control_rate": scenario.control_rate,

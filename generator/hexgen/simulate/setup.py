@@ -124,6 +124,9 @@ def legs_com_offset(robot: Robot, lib: HexgenLibrary):
     return offset
 
 
+FOOTHOLD_CLEARANCE = 0.01   # m beyond the foot sphere's radius between a foothold and a step's edge
+
+
 def make_plan(robot: Robot, scenario, lib: HexgenLibrary, terrain: Terrain) -> Plan:
     n = robot.leg_dof
     q_stand = stand_pose(robot, scenario.stand, scenario.source)
@@ -133,7 +136,8 @@ def make_plan(robot: Robot, scenario, lib: HexgenLibrary, terrain: Terrain) -> P
         return Plan(schedule, scenario.start, scenario.end, scenario.body_height, scenario.step_height, nominal,
                     terrain.height, scenario.foot_radius, gravity=float(robot.gravity),
                     com_offset=legs_com_offset(robot, lib),
-                    sway_margin=None if scenario.gait == "tripod" else scenario.stability_margin)
+                    sway_margin=None if scenario.gait == "tripod" else scenario.stability_margin, yaw=scenario.yaw,
+                    place=lambda x, y: terrain.away_from_edges(x, y, scenario.foot_radius + FOOTHOLD_CLEARANCE))
     except StabilityError as e:
         raise PlanError(f"{e}; fix: lower gait.stability_margin, walk slower (longer gait.duration, more gait.cycles) "
                         "or stand wider (body.stand)") from None

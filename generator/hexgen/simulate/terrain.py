@@ -6,6 +6,8 @@ uneven: a smooth, seeded random height field: a sum of Gaussian bumps of the giv
         planner interpolates it bilinearly (MuJoCo triangulates each cell: the two differ by under
         0.1 mm for these bump sizes).
 steps:  square tiles of edge `wavelength` with seeded heights in [-amplitude, amplitude], as boxes.
+step:   one step of height `amplitude` (negative: down) across the path, halfway along it: the ground
+        beyond the line through ``centre`` normal to ``direction`` is raised, as one box.
 """
 
 from __future__ import annotations
@@ -22,9 +24,10 @@ GROUND_RGBA = "0.55 0.55 0.5 1"   # colour only (rendering)
 
 class Terrain:
     def __init__(self, kind: str, amplitude: float = 0.0, wavelength: float = 0.3, seed: int = 0,
-                 centre=(0.0, 0.0)):
+                 centre=(0.0, 0.0), direction=(1.0, 0.0)):
         self.kind, self.amplitude, self.wavelength, self.seed = kind, amplitude, wavelength, seed
         self.centre = np.array(centre, dtype=float)
+        self.direction = np.array(direction, dtype=float) / max(float(np.hypot(*direction)), 1e-12)
         rng = np.random.default_rng(seed)
         if kind == "uneven":
             n = int(round(2 * HALF_EXTENT / GRID)) + 1
@@ -42,13 +45,15 @@ class Terrain:
             k = int(math.ceil(2 * TILES / wavelength))
             self.tiles = rng.uniform(-amplitude, amplitude, (k, k))
             self.k = k
-        elif kind != "flat":
+        elif kind not in ("flat", "step"):
             raise ValueError(f"unknown terrain {kind!r}")
 
     def height(self, x: float, y: float) -> float:
         u, v = x - self.centre[0], y - self.centre[1]
         if self.kind == "flat":
             return 0.0
+        if self.kind == "step":
+            return float(self.amplitude) if u * self.direction[0] + v * self.direction[1] > 0 else 0.0
         if self.kind == "steps":
             i, j = int((v + TILES) // self.wavelength), int((u + TILES) // self.wavelength)
             if 0 <= i < self.k and 0 <= j < self.k:
@@ -61,6 +66,24 @@ class Terrain:
         a, b = fx - j, fy - i
         Z = self.grid
         return float((1 - a) * (1 - b) * Z[i, j] + a * (1 - b) * Z[i, j + 1] + (1 - a) * b * Z[i + 1, j] + a * b * Z[i + 1, j + 1])
+
+    def away_from_edges(self, x: float, y: float, clearance: float) -> tuple[float, float]:
+        """The point nearest (x, y) at least ``clearance`` (m) inside its step tile's edges, so that a sphere
+        foot lands on the tile's top and not on its corner (a slanted contact normal that slips); other
+        terrains: (x, y) unchanged."""
+        if self.kind == "step":   # off the step's edge line, on the side the point is
+            u = (x - self.centre[0]) * self.direction[0] + (y - self.centre[1]) * self.direction[1]
+            shift = math.copysign(clearance, u if u != 0 else 1.0) - u if abs(u) < clearance else 0.0
+            return x + shift * self.direction[0], y + shift * self.direction[1]
+        if self.kind != "steps":
+            return x, y
+        w = self.wavelength
+        c = min(clearance, 0.25 * w)
+        out = []
+        for value, origin in ((x, self.centre[0] - TILES), (y, self.centre[1] - TILES)):
+            lo = origin + math.floor((value - origin) / w) * w
+            out.append(min(max(value, lo + c), lo + w - c))
+        return out[0], out[1]
 
     # -- MuJoCo geometry --
     def mjcf_asset(self) -> str:
@@ -78,6 +101,13 @@ class Terrain:
             return (f'<geom name="floor" type="hfield" hfield="terrain" pos="{cx!r} {cy!r} {float(self.grid.min())!r}" '
                     f'rgba="{GROUND_RGBA}"/>'
                     '<geom name="floor_outside" type="plane" pos="0 0 -0.2" size="10 10 0.1"/>')
+        if self.kind == "step":   # the low side is the plane at 0 (or the box's top when stepping down)
+            low, high = min(0.0, float(self.amplitude)), max(0.0, float(self.amplitude))
+            heading = math.degrees(math.atan2(float(self.direction[1]), float(self.direction[0])))
+            ahead = [float(c) for c in self.centre + (1 if self.amplitude >= 0 else -1) * 5.0 * self.direction]
+            return (f'<geom name="floor" type="plane" pos="0 0 {low!r}" size="20 20 0.1" rgba="{GROUND_RGBA}"/>'
+                    f'<geom name="step" type="box" pos="{ahead[0]!r} {ahead[1]!r} {(low + high) / 2 - 0.05!r}" '
+                    f'size="5 10 {(high - low) / 2 + 0.05!r}" euler="0 0 {heading!r}" rgba="{GROUND_RGBA}"/>')
         geoms = ['<geom name="floor" type="plane" pos="0 0 -0.2" size="10 10 0.1"/>']
         half = self.wavelength / 2
         for i in range(self.k):
