@@ -250,10 +250,11 @@ def test_two_feet_give_a_status_or_a_balanced_answer(a1):
 
 
 
-@pytest.mark.parametrize("which,config", [("a1", "crawl_a1.toml"), ("solo12", "crawl_solo12.toml")])
-def test_imported_quadruped_crawls_in_mujoco_from_its_urdf(which, config, request, tmp_path):
+@pytest.mark.parametrize("which,config,terrain", [("a1", "crawl_a1.toml", "flat"), ("a1", "crawl_a1.toml", "uneven"),
+                                                  ("solo12", "crawl_solo12.toml", "flat")])
+def test_imported_quadruped_crawls_in_mujoco_from_its_urdf(which, config, terrain, request, tmp_path):
     robot, _, lib = request.getfixturevalue(which)
-    sc = scenario_of(config, duration=18.0, cycles=4, end=(0.25, 0.0))   # a quarter of the 1 m crawl
+    sc = scenario_of(config, duration=18.0, cycles=4, end=(0.25, 0.0), terrain=terrain)   # a quarter of the 1 m crawl
     result = simulate(robot, sc, "mujoco", tmp_path, quiet=True, controller_lib=lib)
     assert result.outcome == "completed", result.message
     xml = (tmp_path / "robot.xml").read_text()
