@@ -3,7 +3,7 @@
 Hypothesis draws whole robots: 1-6 legs of 1-4 joints, special and arbitrary angles in every MDH
 parameter, offsets of either sign, physical link inertias, and names that may collide with C or with
 hexgen's own identifiers. Each one either loads and then generates, compiles warning-free (-Werror) and
-matches the NumPy Newton-Euler at random joint angles, or is refused with a one-line DescriptionError.
+matches the NumPy Newton-Euler at random joint angles (and its base parameters the numeric QR), or is refused with a one-line DescriptionError.
 """
 
 from __future__ import annotations
@@ -13,9 +13,11 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from hexgen.build.model import build_model
+from hexgen.check.base_numeric import check_base_parameters
 from hexgen.check.reference import LegReference
 from hexgen.description import DescriptionError
 from hexgen.description.loader import load_robot_text
+from hexgen.symbolic.base_parameters import base_parameters
 
 NAMES = st.one_of(st.from_regex(r"[A-Za-z][A-Za-z0-9_]{0,10}", fullmatch=True),
                   st.sampled_from(["dof", "robot", "leg", "int", "main", "HX", "hx_leg", "num_legs", "kernel", "q"]))
@@ -76,6 +78,15 @@ def test_random_valid_descriptions_generate_build_and_match_numpy(tmp_path_facto
         return
     rng = np.random.default_rng(seed)
     for j, leg in enumerate(robot.legs):
+        # the symbolic base parameters against a numeric QR of an independent regressor; the generated
+        # regressor against the generated inverse dynamics
+        base = base_parameters(leg.model)
+        check = check_base_parameters(leg, base, samples=12, seed=seed % 1000)
+        assert check.ok, (leg.name, check)
+        q, qd, qdd = rng.uniform(-2, 2, (3, leg.model.dof))
+        tau = lib.leg_inverse_dynamics(j, q, qd, qdd, np.array([0.0, 0.0, -9.81]), np.zeros(3))
+        Y = lib.leg_regressor(j, q, qd, qdd, np.array([0.0, 0.0, -9.81]))
+        assert np.abs(Y @ lib.leg_base_parameters(j) - tau).max() <= 1e-11 * max(np.abs(tau).max(), 1.0)
         ref = LegReference(leg)
         for _ in range(3):
             q = rng.uniform(-2, 2, leg.model.dof)

@@ -200,6 +200,13 @@ def cmd_info(args) -> int:
     for m in robot.leg_models:
         why = supports_analytic_ik(m)
         print(f"  model {m.name}: joints {', '.join(j.name for j in m.joints)}; analytic IK: {'yes' if why is None else 'no (' + why + ')'}")
+        if args.base_parameters:
+            from .symbolic.base_parameters import base_parameters
+            base = base_parameters(m)
+            print(f"    {len(base.base)} base parameters of {len(base.standard)} standard ones (fixed body; "
+                  "Khalil & Bennis grouping, docs/identification.md):")
+            for line, value in zip(base.formulas(), base.values()):
+                print(f"      {line}    [{value:.6g}]")
     return 0
 
 
@@ -274,6 +281,8 @@ def main(argv=None) -> int:
 
     p = sub.add_parser("info", help="validate a description and summarise it")
     p.add_argument("config")
+    p.add_argument("--base-parameters", action="store_true",
+                   help="also print each leg model's base inertial parameters and their values")
     p.set_defaults(func=cmd_info)
 
     args = parser.parse_args(argv)

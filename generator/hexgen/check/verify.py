@@ -73,7 +73,8 @@ def _against_numpy(robot, lib, samples, seed):
     st = _State(robot, seed)
     ref = "NumPy RNEA"
     acc = {name: _Accumulator(name, ref, ROUND_OFF) for name in (
-        "fk", "jacobian", "jdot_qd", "mass_matrix", "kinetic_energy", "bias", "inverse_dynamics", "forward_dynamics")}
+        "fk", "jacobian", "jdot_qd", "mass_matrix", "kinetic_energy", "bias", "inverse_dynamics", "forward_dynamics",
+        *(("regressor",) if lib.max_base_parameters else ()))}
     for j, leg in enumerate(robot.legs):
         r = LegReference(leg)
         for _ in range(samples):
@@ -86,13 +87,29 @@ def _against_numpy(robot, lib, samples, seed):
             acc["bias"].add(lib.leg_bias(j, q, qd, g), r.bias(q, qd, g))
             acc["inverse_dynamics"].add(lib.leg_inverse_dynamics(j, q, qd, qdd, g, f), r.inverse_dynamics(q, qd, qdd, g, f))
             acc["forward_dynamics"].add(lib.leg_forward_dynamics(j, q, qd, qdd, g, f), r.forward_dynamics(q, qd, qdd, g, f))
+            if "regressor" in acc:   # Y_b pi_b: the unloaded foot's torques
+                acc["regressor"].add(lib.leg_regressor(j, q, qd, qdd, g) @ lib.leg_base_parameters(j),
+                                     r.inverse_dynamics(q, qd, qdd, g, np.zeros(3)))
     rob = _Accumulator("robot_inverse_dynamics", ref, ROUND_OFF)
     rr = RobotReference(robot)
     for _ in range(samples):
         Q, QD, QDD, F, g, w, dw, a = _robot_state(robot, st)
         got = np.concatenate(lib.robot_inverse_dynamics(Q, QD, QDD, F, g, w, dw, a))
         rob.add(got, np.concatenate(rr.inverse_dynamics(Q, QD, QDD, F, g, w, dw, a)))
-    return [a.r for a in acc.values()] + [rob.r]
+    return [a.r for a in acc.values()] + [rob.r] + _base_parameter_rows(robot, seed)
+
+
+def _base_parameter_rows(robot, seed) -> list[CheckResult]:
+    """The symbolic base parameters of each leg model against a QR with pivoting of the NumPy regressor:
+    equal count, and W = W_b P (same combinations); a count mismatch is reported as an error of 1."""
+    from ..symbolic.base_parameters import base_parameters
+    from .base_numeric import check_base_parameters
+    worst, legs = 0.0, 0
+    for leg in {leg.model.name: leg for leg in robot.legs}.values():
+        check = check_base_parameters(leg, base_parameters(leg.model), samples=30, seed=seed)
+        worst = max(worst, check.combination_error if check.rank == check.symbolic_count and check.independent else 1.0)
+        legs += 1
+    return [CheckResult("base_parameters", "QR of the NumPy regressor", legs, worst, worst, 1e-9)]
 
 
 def _identities(robot, lib, samples, seed):

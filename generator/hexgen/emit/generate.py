@@ -9,6 +9,7 @@ from typing import Callable
 from ..description.model import Robot
 from ..symbolic.functions import SymbolicFunction, leg_model_functions, robot_function
 from ..symbolic.ik import supports_analytic_ik
+from ..symbolic.regressor import base_regressor_function
 from .bounds import free_input_exponent
 from .c_printer import is_polynomial, kernel_body, op_count
 from .casadi_bridge import to_casadi
@@ -72,11 +73,13 @@ def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, p
         raise ValueError(f"unknown precision {precision!r}: use double or float")
     check_identifiers(robot)
     t_sym = t_emit = 0.0
-    kernels, unsupported = [], []
+    kernels, unsupported, bases = [], [], {}
     for model in robot.leg_models:
         t0 = time.perf_counter()
         progress(f"deriving leg model '{model.name}' ({model.dof} joints)")
         fns = leg_model_functions(model)
+        regressor, bases[model.name] = base_regressor_function(model)
+        fns.append(regressor)
         t1 = time.perf_counter()
         progress(f"emitting {len(fns)} kernels of '{model.name}'")
         kernels.extend(_spec(fn, f"hxk_{model.name}_{fn.name}", model.name, precision) for fn in fns)
@@ -96,5 +99,5 @@ def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, p
         t2 = time.perf_counter()
         t_sym, t_emit = t_sym + t1 - t0, t_emit + t2 - t1
     progress("rendering templates")
-    files = render_files(template_context(robot, kernels, unsupported, real=precision))
+    files = render_files(template_context(robot, kernels, unsupported, real=precision, base_parameters=bases))
     return GenerationResult(files, kernels, t_sym, t_emit)

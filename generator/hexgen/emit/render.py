@@ -36,6 +36,8 @@ OUTPUTS = {
     "hx_fdp.c": "hx_fdp.c.j2",
     "hx_control.h": "hx_control.h.j2",
     "hx_control.c": "hx_control.c.j2",
+    "hx_regressor.h": "hx_regressor.h.j2",
+    "hx_regressor.c": "hx_regressor.c.j2",
     "sources.mk": "sources.mk.j2",
     "REPORT.md": "REPORT.md.j2",
 }
@@ -121,12 +123,12 @@ def check_identifiers(robot: Robot) -> None:
     for i, leg in enumerate(robot.legs):
         claim(f"HX_LEG_{leg.name.upper()}", f"legs[{i}].name", "rename the leg")
     for m in robot.leg_models:
-        for kind in KERNEL_ORDER:
+        for kind in (*KERNEL_ORDER, "regressor"):
             claim(f"hxk_{m.name}_{kind}", f"leg_models.{m.name}", "rename the leg model (e.g. add a suffix like _leg)")
 
 
 def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: list[tuple[str, str]],
-                     real: str = "double") -> dict:
+                     real: str = "double", base_parameters: dict | None = None) -> dict:
     source = Path(robot.source)
     mounts = _mount_numeric(robot)
     model_index = {m.name: i for i, m in enumerate(robot.leg_models)}
@@ -151,7 +153,9 @@ def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: li
                             c_literal(_snap(math.sin(2 * math.pi * i / k)), real)) for i in range(k)] + [(zero, zero)] * (8 - k)}
               for k in range(3, 9)]
     branches = ", ".join(f"{m.name}: {'+' if m.ik_knee > 0 else '-'}1" for m in robot.leg_models)
+    regressor = _regressor_context(robot, by_name, base_parameters or {}, real)
     return {
+        **regressor,
         "versions": {"hexgen": __version__, "sympy": sympy.__version__, "casadi": casadi.__version__},
         "robot": {"name": robot.name, "source_name": source.name, "sha256": hashlib.sha256(source.read_bytes()).hexdigest(),
                   "num_legs": robot.num_legs, "leg_dof": robot.leg_dof, "legs": legs, "ik_branches": branches,
@@ -172,6 +176,26 @@ def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: li
         "real": real,
         "real_epsilon": {"double": "2.220446049250313e-16", "float": "1.1920929e-07f"}[real],
     }
+
+
+def _regressor_context(robot: Robot, by_name: dict, bases: dict, real: str) -> dict:
+    """hx_regressor.c's data: per model its base parameters (names, formulas, kernel), per leg the values."""
+    models, index = [], {}
+    for m in robot.leg_models:
+        base = bases.get(m.name)
+        if base is None:
+            continue
+        kernel = by_name[f"hxk_{m.name}_regressor"]
+        index[m.name] = len(models)
+        models.append({"name": m.name, "count": len(base.base), "names": [b.name for b in base.base],
+                       "formulas": base.formulas(), "kernel": kernel.c_name, "ops": kernel.ops.total, "base": base})
+    largest = max((m["count"] for m in models), default=1)
+    values = []
+    for leg in robot.legs:
+        v = models[index[leg.model.name]]["base"].values() if leg.model.name in index else []
+        values.append([c_literal(x, real) for x in v] + [c_literal(0.0, real)] * (largest - len(v)))
+    return {"regressor_models": models, "max_base": largest, "regressor_values": values,
+            "regressor_leg_models": [index.get(leg.model.name, 0) for leg in robot.legs]}
 
 
 IK_SEEDS = 8
@@ -246,7 +270,9 @@ _WHAT = {
     "hx_kernels.c": "CasADi-generated kernels", "hx_fdp.h": "force distribution API",
     "hx_fdp.c": "force distribution: QP assembly and fallback",
     "hx_control.h": "control step API (operational-space computed torque)",
-    "hx_control.c": "control step: leg kinematics, Eq. 35-36, force distribution, torque limits", "sources.mk": "file list for c_runtime/Makefile", "REPORT.md": "report",
+    "hx_control.c": "control step: leg kinematics, Eq. 35-36, force distribution, torque limits",
+    "hx_regressor.h": "base-parameter regressor API (identification)",
+    "hx_regressor.c": "base-parameter regressors: checks, frames, the description's base parameters", "sources.mk": "file list for c_runtime/Makefile", "REPORT.md": "report",
 }
 
 
@@ -262,6 +288,7 @@ def render_files(context: dict) -> dict[str, str]:
         "num_legs": context["robot"]["num_legs"], "leg_dof": context["robot"]["leg_dof"],
         "legs": [leg["name"] for leg in context["robot"]["legs"]], "real": context["real"],
         "kernels": {k.c_name: {"ops": k.ops.total} for k in context["kernels"]},
+        "max_base_parameters": context["max_base"],
     }
     files[MANIFEST] = json.dumps(manifest, indent=2, sort_keys=True) + "\n"
     return files

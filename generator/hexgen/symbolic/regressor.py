@@ -1,0 +1,119 @@
+"""The inertial-parameter regressor of one leg: tau = Y(q, qd, qdd, g) pi (Khalil & Dombre, Ch. 9).
+
+Standard parameters per link j, in the Khalil-Kleinfinger order, all in the link frame j:
+    XX YY ZZ XY XZ YZ -- the inertia matrix about the frame ORIGIN O_j (kg*m^2), as its entries:
+                         [[XX, XY, XZ], [XY, YY, YZ], [XZ, YZ, ZZ]] (so XY = -integral of x y dm)
+    MX MY MZ          -- the first moment m * c_j (kg*m), c_j the centre of mass
+    M                 -- the mass (kg)
+    IA                -- the rotor inertia on joint j's axis (kg*m^2), adding IA_j qdd_j to tau_j
+named e.g. "XX2" (links numbered from 1, as in the paper). Written in the order XX XY XZ YY YZ ZZ MX MY
+MZ M IA. The leg is on a fixed body (no platform motion) under gravity g (the mount frame, m/s^2); the
+foot is unloaded (the foot force term -J^T f is known and stays outside the regressor).
+
+Newton-Euler is linear in these parameters: for a unit parameter of link j the link's wrench is
+    inertia entry E:  F = 0,                          N = E dw + w x (E w)
+    first moment e:   F = dw x e + w x (w x e),       N = e x dv
+    mass:             F = dv,                         N = 0
+(w, dw, dv: angular velocity, angular acceleration and origin acceleration minus gravity, frame j),
+and that wrench reaches joints i <= j through the backward recursion of the torques. The forward pass is
+shared by every column.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from ..description.model import LegModel
+from .kinematics import Chain
+from .mdh import exact
+from .newton_euler import first_moment, forward_pass, origin_inertia
+from .program import Program, cross
+
+KINDS = ("XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M", "IA")
+_INERTIA_ENTRY = {"XX": (0, 0), "XY": (0, 1), "XZ": (0, 2), "YY": (1, 1), "YZ": (1, 2), "ZZ": (2, 2)}
+_AXIS = {"MX": 0, "MY": 1, "MZ": 2}
+
+
+@dataclass(frozen=True)
+class StandardParameter:
+    name: str        # e.g. "ZZ2"
+    kind: str        # one of KINDS
+    link: int        # 0-based joint / link index
+    value: sp.Expr   # the description's value, exact
+
+
+def standard_parameters(model: LegModel) -> list[StandardParameter]:
+    """The leg model's standard parameters with the description's values (exact rationals)."""
+    out = []
+    for j, joint in enumerate(model.joints):
+        K, ms, m = origin_inertia(joint.link), first_moment(joint.link), exact(joint.link.mass)
+        values = {"MX": ms[0], "MY": ms[1], "MZ": ms[2], "M": m, "IA": exact(joint.motor_inertia)}
+        values.update({k: K[r, c] for k, (r, c) in _INERTIA_ENTRY.items()})
+        out += [StandardParameter(f"{k}{j + 1}", k, j, sp.nsimplify(values[k])) for k in KINDS]
+    return out
+
+
+def _unit_wrench(kind: str, w, dw, dv):
+    zero = sp.zeros(3, 1)
+    if kind in _INERTIA_ENTRY:
+        r, c = _INERTIA_ENTRY[kind]
+        E = sp.zeros(3, 3)
+        E[r, c] = E[c, r] = 1
+        return zero, E * dw + cross(w, E * w)
+    if kind in _AXIS:
+        e = sp.zeros(3, 1)
+        e[_AXIS[kind]] = 1
+        return cross(dw, e) + cross(w, cross(w, e)), cross(e, dv)
+    return dv, zero   # mass
+
+
+def regressor_columns(prog: Program, model: LegModel, chain: Chain, qd, qdd, g) -> list[sp.Matrix]:
+    """Y's columns (n x 1 each), one per standard parameter in standard_parameters' order.
+
+    Fixed body, gravity g (mount frame); unloaded foot."""
+    n = model.dof
+    zero = sp.zeros(3, 1)
+    ws, dws, dvs = forward_pass(prog, chain, qd, qdd, base_omega=zero, base_domega=zero, base_accel=-g)
+    columns = []
+    for j in range(n):
+        for kind in KINDS:
+            tau = [sp.Integer(0)] * n
+            if kind == "IA":
+                tau[j] = qdd[j]
+            else:
+                f, nm = (prog.let_matrix(x) for x in _unit_wrench(kind, ws[j], dws[j], dvs[j]))
+                tau[j] = nm[2]
+                for i in range(j - 1, -1, -1):   # carry the wrench down the chain
+                    R, P = chain.rel_R[i + 1], chain.rel_p[i + 1]
+                    f = prog.let_matrix(R * f)
+                    nm = prog.let_matrix(R * nm + cross(P, f))
+                    tau[i] = nm[2]
+            columns.append(sp.Matrix([prog.let(t) for t in tau]))
+    return columns
+
+
+def base_regressor_function(model: LegModel):
+    """(SymbolicFunction "regressor": Y_b(cs, qd, qdd, g), n x nb row-major, mount frame; BaseParameters)."""
+    import time
+    from .base_parameters import base_parameters
+    from .functions import SymbolicFunction, _port, _vec
+    from .kinematics import build_chain
+    t0 = time.perf_counter()
+    n = model.dof
+    cq, sq, qd, qdd = _vec("cq", n), _vec("sq", n), _vec("qd", n), _vec("qdd", n)
+    g = sp.Matrix(_vec("g", 3))
+    prog = Program("r")
+    chain = build_chain(prog, model, cq, sq)
+    columns = regressor_columns(prog, model, chain, qd, qdd, g)
+    base = base_parameters(model)
+    Yb = sp.Matrix.hstack(*[columns[b.column] for b in base.base])
+    fn = SymbolicFunction(
+        "regressor", "base-parameter regressor: tau = Y_b pi_b on a fixed body, unloaded foot",
+        (_port("cs", cq + sq, (2 * n, 1), "cos(q_i) then sin(q_i) of the joint angles"),
+         _port("qd", qd, (n, 1), "joint rates (rad/s)"), _port("qdd", qdd, (n, 1), "joint accelerations (rad/s^2)"),
+         _port("g", g, (3, 1), "gravity acceleration, mount frame (m/s^2)")),
+        (_port("Y", Yb, (n, len(base.base)), "row-major n x nb; tau (N*m) per unit base parameter"),),
+        prog.definitions, time.perf_counter() - t0)
+    return fn, base
