@@ -1,4 +1,4 @@
-"""hexgen command line: generate, build, verify, export, info."""
+"""hexgen command line: generate, build, verify, export, info (import and identify in their own modules)."""
 
 from __future__ import annotations
 
@@ -186,30 +186,6 @@ def cmd_firmware(args) -> int:
     return 0 if ok else 1
 
 
-def cmd_info(args) -> int:
-    from .description import load_robot
-    from .symbolic.ik import supports_analytic_ik
-    robot = load_robot(args.config)
-    print(f"{robot.name}: {robot.num_legs} legs x {robot.leg_dof} revolute joints, body {float(robot.body.mass)} kg, "
-          f"mu = {float(robot.friction)}")
-    if robot.urdf is not None:
-        print(f"  imported from {robot.urdf.file} (root link {robot.urdf.base_link}, sha256 {robot.urdf.sha256[:12]}...)")
-    for i, leg in enumerate(robot.legs):
-        origin = f", URDF joints {', '.join(robot.urdf.leg(leg.name).joints)}" if robot.urdf is not None else ""
-        print(f"  leg {i} {leg.name}: model {leg.model.name}, gait group {leg.gait_group}{origin}")
-    for m in robot.leg_models:
-        why = supports_analytic_ik(m)
-        print(f"  model {m.name}: joints {', '.join(j.name for j in m.joints)}; analytic IK: {'yes' if why is None else 'no (' + why + ')'}")
-        if args.base_parameters:
-            from .symbolic.base_parameters import base_parameters
-            base = base_parameters(m)
-            print(f"    {len(base.base)} base parameters of {len(base.standard)} standard ones (fixed body; "
-                  "Khalil & Bennis grouping, docs/identification.md):")
-            for line, value in zip(base.formulas(), base.values()):
-                print(f"      {line}    [{value:.6g}]")
-    return 0
-
-
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="hexgen", description="Symbolic model generator for legged robots.")
     parser.add_argument("--version", action="version", version=f"hexgen {__version__}")
@@ -278,12 +254,11 @@ def main(argv=None) -> int:
 
     from .cli_import import register
     register(sub, write_file_atomically)
+    from .cli_identify import register as register_identify
+    register_identify(sub)
 
-    p = sub.add_parser("info", help="validate a description and summarise it")
-    p.add_argument("config")
-    p.add_argument("--base-parameters", action="store_true",
-                   help="also print each leg model's base inertial parameters and their values")
-    p.set_defaults(func=cmd_info)
+    from .cli_info import register as register_info
+    register_info(sub)
 
     args = parser.parse_args(argv)
     from .build import BuildError
@@ -292,7 +267,8 @@ def main(argv=None) -> int:
     try:
         return args.func(args)
     except DescriptionError as e:
-        kind = "scenario" if e.path.endswith(str(getattr(args, "scenario", None) or "\0")) else "robot description"
+        kind = "scenario" if e.path.endswith(str(getattr(args, "scenario", None) or "\0")) else \
+            "log" if e.path == str(getattr(args, "log", None)) else "robot description"
         print(f"hexgen: error in {kind}\n{e}", file=sys.stderr)
         return 2
     except OutputFolderError as e:

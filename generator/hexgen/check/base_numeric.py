@@ -96,3 +96,24 @@ def check_base_parameters(leg: Leg, base, samples: int = 60, seed: int = 0) -> B
 
 def with_model(leg: Leg, model) -> Leg:
     return replace(leg, model=model)
+
+
+def description_parameters(leg: Leg) -> np.ndarray:
+    """The leg's standard parameters (KINDS order per link) from its description, converted here:
+    I_O = I_c + m (|c|^2 1 - c c^T), first moment m c."""
+    out = []
+    for jt in leg.model.joints:
+        m, c = float(jt.link.mass), np.array([float(x) for x in jt.link.com])
+        I = np.array([[float(x) for x in r] for r in jt.link.inertia]) + m * (c @ c * np.eye(3) - np.outer(c, c))
+        out += [I[0, 0], I[0, 1], I[0, 2], I[1, 1], I[1, 2], I[2, 2], *(m * c), m, float(jt.motor_inertia)]
+    return np.array(out)
+
+
+def numeric_base_values(leg: Leg, columns, samples: int = 40, seed: int = 0) -> np.ndarray:
+    """Base parameters of the leg's description carried by the regressor columns ``columns``, by least
+    squares on the numeric regressor (W_b pi_b = W pi): no use of the symbolic grouping."""
+    rng = np.random.default_rng(seed)
+    n = leg.model.dof
+    W = np.vstack([numeric_regressor(leg, rng.uniform(-1, 1, n), rng.uniform(-3, 3, n), rng.uniform(-9, 9, n),
+                                     rng.normal(size=3) * 5) for _ in range(samples)])
+    return np.linalg.lstsq(W[:, list(columns)], W @ description_parameters(leg), rcond=None)[0]

@@ -1,0 +1,71 @@
+"""A MuJoCo test bench for identification: the platform welded to the world, every leg in the air
+following its exciting trajectory, the plant built from the TRUE robot (hexgen's MJCF export: the
+description's masses, inertias and rotor inertias as MuJoCo armature), the controller a computed torque
+with the PRIOR model (``prior_inverse_dynamics``, e.g. the prior's generated hx_leg_inverse_dynamics)
+plus PD. The log holds what a robot
+records -- time, joint angles and the applied joint torques, optionally with sensor noise -- and the
+format `hexgen identify` reads (log.py). Used by the tests and the figures; a real robot's log replaces it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..export.mjcf import robot_to_mjcf
+
+G_LEVEL = np.array([0.0, 0.0, -9.81])
+
+
+def bench_log(true_robot, prior_inverse_dynamics, trajectories, duration: float, rate: float = 1000.0, substeps: int = 2,
+              q_noise: float = 0.0, tau_noise: float = 0.0, seed: int = 0, kp: float = 400.0, kv: float = 40.0) -> dict:
+    """{"t", "q", "tau", "joint_names"}: (T,), (T, N) rad, (T, N) N*m. trajectories: one Excitation per leg;
+    prior_inverse_dynamics(leg, q, qd, qdd, g) -> tau of the model the controller believes.
+
+    q_noise (rad) and tau_noise (N*m): standard deviations of white noise added to the logged values."""
+    import mujoco
+    model = mujoco.MjModel.from_xml_string(robot_to_mjcf(true_robot, fixed_base=True, contacts=False,
+                                                         timestep=1.0 / (rate * substeps)))
+    data = mujoco.MjData(model)
+    n, L = true_robot.leg_dof, true_robot.num_legs
+    g = np.array([0.0, 0.0, -float(true_robot.gravity)])
+    desired = [traj.at(0.0) for traj in trajectories]
+    data.qpos[:] = np.concatenate([d[0][0] for d in desired])
+    data.qvel[:] = np.concatenate([d[1][0] for d in desired])
+    mujoco.mj_forward(model, data)
+    steps = int(round(duration * rate))
+    t_log, q_log, tau_log = np.zeros(steps), np.zeros((steps, n * L)), np.zeros((steps, n * L))
+    for k in range(steps):
+        t = k / rate
+        q, qd = data.qpos.copy(), data.qvel.copy()
+        tau = np.zeros(n * L)
+        for j, traj in enumerate(trajectories):
+            s = slice(n * j, n * j + n)
+            qr, qdr, qddr = (x[0] for x in traj.at(t))
+            a = qddr + kv * (qdr - qd[s]) + kp * (qr - q[s])
+            tau[s] = prior_inverse_dynamics(j, q[s], qd[s], a, g)
+        data.ctrl[:] = tau
+        for _ in range(substeps):
+            mujoco.mj_step(model, data)
+        t_log[k], q_log[k], tau_log[k] = t, q, data.actuator_force.copy()   # what the motors applied (clamped)
+    rng = np.random.default_rng(seed)
+    q_log += rng.normal(scale=q_noise, size=q_log.shape) if q_noise > 0 else 0.0
+    tau_log += rng.normal(scale=tau_noise, size=tau_log.shape) if tau_noise > 0 else 0.0
+    names = [f"{leg.name}.{jt.name}" for leg in true_robot.legs for jt in leg.model.joints]
+    return {"t": t_log, "q": q_log, "tau": tau_log, "joint_names": np.array(names)}
+
+
+def perturbed_description(text: str, robot, seed: int = 0, mass: float = 0.2, com: float = 0.01,
+                          inertia: float = 0.3, motor: float = 0.5) -> str:
+    """The description text with every link's mass x(1 +- mass), centre of mass +- com (m), inertia
+    x(1 +- inertia) (one factor per link, so it stays a rigid body) and rotor inertia x(1 +- motor),
+    uniformly at random: a prior as far off as CAD data, for the proofs."""
+    from .write import updated_text
+    rng = np.random.default_rng(seed)
+    values = {m.name: [{"mass": float(jt.link.mass) * (1 + rng.uniform(-mass, mass)),
+                        "com": np.array([float(c) for c in jt.link.com]) + rng.uniform(-com, com, 3),
+                        "inertia": np.array([[float(x) for x in r] for r in jt.link.inertia]) * (1 + rng.uniform(-inertia, inertia)),
+                        "motor_inertia": float(jt.motor_inertia) * (1 + rng.uniform(-motor, motor))} for jt in m.joints]
+              for m in robot.leg_models}
+    return updated_text(text, values, [f"perturbed copy of {robot.name} (seed {seed}): masses +-{100 * mass:g} %, "
+                                       f"centres of mass +-{100 * com:g} cm, inertias +-{100 * inertia:g} %, "
+                                       f"rotor inertias +-{100 * motor:g} %"])

@@ -1,0 +1,96 @@
+"""The updated description: the prior's text with each identified link's mass, centre of mass, inertia
+and rotor inertia replaced (everything else, comments included, as it was), a comment block on top
+saying what was identified from which log, then read back and compared before it may be written."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+
+from ..description.loader import load_robot_text
+from ..symbolic.regressor import KINDS
+
+_HEADER = re.compile(r"^\s*\[\[?\s*([^\]]+?)\s*\]\]?\s*(#.*)?$")
+
+
+def link_values(x: np.ndarray) -> list[dict]:
+    """Per link: mass (kg), com (m, link frame), inertia about the com (kg*m^2), motor inertia, from standard parameters."""
+    out = []
+    k = len(KINDS)
+    for j in range(len(x) // k):
+        p = dict(zip(KINDS, x[k * j:k * j + k]))
+        m = max(float(p["M"]), 0.0)
+        h = np.array([p["MX"], p["MY"], p["MZ"]])
+        c = h / m if m > 1e-12 else np.zeros(3)
+        I_O = np.array([[p["XX"], p["XY"], p["XZ"]], [p["XY"], p["YY"], p["YZ"]], [p["XZ"], p["YZ"], p["ZZ"]]])
+        I_c = I_O - m * (c @ c * np.eye(3) - np.outer(c, c))
+        out.append({"mass": m, "com": c, "inertia": I_c, "motor_inertia": max(float(p["IA"]), 0.0)})
+    return out
+
+
+def _num(v: float) -> str:
+    text = f"{float(v):.12g}"
+    return "0" if text in ("-0", "0") else text
+
+
+def _replace_keys(lines: list[str], start: int, end: int, values: dict[str, str]) -> list[str]:
+    """lines[start:end] is one table's body: drop the keys in ``values`` (with continuation lines) and
+    append them anew at the table's end."""
+    body, i, depth, skipping = [], start, 0, False
+    while i < end:
+        line = lines[i]
+        key = line.split("=", 1)[0].strip() if "=" in line and not skipping else None
+        if key in values:
+            skipping = True
+            depth = 0
+        if skipping:
+            depth += line.count("[") + line.count("{") - line.count("]") - line.count("}")
+            if depth <= 0:
+                skipping = False
+        else:
+            body.append(line)
+        i += 1
+    while body and not body[-1].strip():
+        body.pop()
+    return body + [f"{k} = {v}" for k, v in values.items()] + [""]
+
+
+def updated_text(text: str, identified: dict[str, list[dict]], comment: list[str]) -> str:
+    """``identified``: leg model name -> link_values of its joints."""
+    lines = text.splitlines()
+    headers = [(i, m.group(1)) for i, line in enumerate(lines) if (m := _HEADER.match(line))]
+    headers.append((len(lines), None))
+    out = list(lines[:headers[0][0]])
+    joint_of = {}
+    for (i, name), (nxt, _) in zip(headers, headers[1:]):
+        out.append(lines[i])
+        parts = name.split(".")
+        model = parts[1] if len(parts) >= 3 and parts[0] == "leg_models" and parts[2] == "joints" else None
+        if model in identified and len(parts) == 3:          # [[leg_models.M.joints]]
+            joint_of[model] = joint_of.get(model, -1) + 1
+            v = identified[model][joint_of[model]]
+            out += _replace_keys(lines, i + 1, nxt, {"motor_inertia": f'"{_num(v["motor_inertia"])} kg*m^2"'})
+        elif model in identified and parts[3:] == ["link"]:   # [leg_models.M.joints.link]
+            v = identified[model][joint_of[model]]
+            I = v["inertia"]
+            out += _replace_keys(lines, i + 1, nxt, {
+                "mass": f'"{_num(v["mass"])} kg"',
+                "com": '{ unit = "m", xyz = [' + ", ".join(_num(c) for c in v["com"]) + "] }",
+                "inertia": '{ unit = "kg*m^2", matrix = [' + ", ".join(
+                    "[" + ", ".join(_num(I[r, c]) for c in range(3)) + "]" for r in range(3)) + "] }"})
+        else:
+            out += lines[i + 1:nxt]
+    return "\n".join(["# " + c if c else "#" for c in comment] + [""] + out).rstrip() + "\n"
+
+
+def check_round_trip(new_text: str, path, identified: dict[str, list[dict]]) -> None:
+    """Load the new text as hexgen will; every identified value must read back (else ValueError)."""
+    robot = load_robot_text(new_text, path)
+    for model in robot.leg_models:
+        for joint, v in zip(model.joints, identified.get(model.name, [])):
+            got = [float(joint.link.mass), float(joint.motor_inertia), *map(float, joint.link.com),
+                   *(float(x) for row in joint.link.inertia for x in row)]
+            want = [v["mass"], v["motor_inertia"], *v["com"], *v["inertia"].reshape(-1)]
+            if not np.allclose(got, want, rtol=1e-9, atol=1e-15):
+                raise ValueError(f"leg model {model.name}, joint {joint.name}: the written values do not read back")

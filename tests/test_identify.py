@@ -1,0 +1,159 @@
+"""`hexgen identify` on data nobody tuned (issue 15): the test chooses the true robot (the paper's hexapod),
+perturbs it into a prior, logs the planned excitation on a MuJoCo bench built from the truth, identifies
+from the prior, and compares with the truth computed here (a numeric regressor of the NumPy Newton-Euler
+and the test's own parameter conversion), plus the bad logs the issue lists."""
+
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+import pytest
+
+from hexgen.build.model import build_model
+from hexgen.check.base_numeric import numeric_base_values
+from hexgen.check.reference import LegReference
+from hexgen.cli import main
+from hexgen.description import load_robot
+from hexgen.identify.bench import bench_log, perturbed_description
+from hexgen.identify.excitation import Excitation
+
+from conftest import PAPER
+
+G = np.array([0.0, 0.0, -9.81])
+
+
+def _perturbed_prior(robot, path, seed=42):
+    """masses x(1 +- 20 %), centres of mass +- 1 cm, inertias x(1 +- 30 %), rotor inertias x(1 +- 50 %)."""
+    path.write_text(perturbed_description(PAPER.read_text(), robot, seed))
+    return load_robot(path)
+
+
+@pytest.fixture(scope="module")
+def bench(paper, tmp_path_factory):
+    """(truth, prior robot, prior file, bench log file, folder)."""
+    truth, _, _ = paper
+    folder = tmp_path_factory.mktemp("identify")
+    prior = _perturbed_prior(truth, folder / "prior.toml")
+    assert main(["identify", str(folder / "prior.toml"), "--plan-excitation", "-o", str(folder / "exc.npz"), "-q"]) == 0
+    z = np.load(folder / "exc.npz")
+    trajs = [Excitation(float(z["period"]), z["centre"][j], z["a"][j], z["b"][j]) for j in range(truth.num_legs)]
+    q, _, _ = trajs[0].at(z["t"])
+    lower = [jt.lower.radians for jt in truth.legs[0].model.joints]
+    upper = [jt.upper.radians for jt in truth.legs[0].model.joints]
+    assert np.all(q >= np.array(lower)) and np.all(q <= np.array(upper))          # within the limits
+    _, prior_lib = build_model(prior, folder / "prior_lib")
+    log = bench_log(truth, lambda j, q, qd, qdd, g: prior_lib.leg_inverse_dynamics(j, q, qd, qdd, g, np.zeros(3)),
+                    trajs, duration=20.0)
+    np.savez(folder / "bench.npz", **log)
+    return truth, prior, folder
+
+
+def test_identification_recovers_the_true_base_parameters(bench, capsys):
+    truth, prior, folder = bench
+    out = folder / "identified.toml"
+    assert main(["identify", str(folder / "prior.toml"), str(folder / "bench.npz"), "-o", str(out), "-q"]) == 0
+    printed = capsys.readouterr().out
+    identified = load_robot(out)          # a valid description
+    assert "identified by `hexgen identify`" in out.read_text()
+    from hexgen.symbolic.base_parameters import base_parameters
+    rng = np.random.default_rng(0)
+    leg_true, leg_id, leg_prior = truth.legs[0], identified.legs[0], prior.legs[0]
+    base = base_parameters(leg_true.model)
+    cols = [b.column for b in base.base]
+    # the truth's base parameters by least squares on the numeric NumPy regressor (not the symbolic grouping)
+    want, got, before = (numeric_base_values(leg, cols) for leg in (leg_true, leg_id, leg_prior))
+    # well-excited, non-negligible parameters: within 2 % of the truth (the prior was 10-50 % off);
+    # the rest (true value ~0, or MX1 / MY1 that a vertical first axis cannot excite) within 2 % of the
+    # largest parameter of the same unit
+    unit = {b.name: ("mass" if b.name.startswith("M") and b.name[1] not in "XYZ" else "moment" if b.name.startswith("M") else "inertia")
+            for b in base.base}
+    scale = {u: max(abs(w) for b, w in zip(base.base, want) if unit[b.name] == u) for u in set(unit.values())}
+    excited = [k for k, b in enumerate(base.base) if abs(want[k]) > 0.05 * scale[unit[b.name]] and b.name not in ("MX1", "MY1R")]
+    assert len(excited) >= 8
+    for k in excited:
+        assert abs(got[k] - want[k]) <= 0.02 * abs(want[k]), (base.base[k].name, got[k], want[k])
+    assert max(abs(before[k] - want[k]) / abs(want[k]) for k in excited) > 0.05   # the prior really was off
+    for k, b in enumerate(base.base):
+        if k not in excited and b.name not in ("MX1", "MY1R"):
+            assert abs(got[k] - want[k]) <= 0.02 * scale[unit[b.name]], (b.name, got[k], want[k])
+    # torques on states nobody logged: identified model vs truth, NumPy Newton-Euler of both descriptions
+    errs, spans = [], []
+    ref_t, ref_i = LegReference(leg_true), LegReference(leg_id)
+    for _ in range(200):
+        q, qd, qdd = rng.uniform(-1, 1, 3), rng.uniform(-2, 2, 3), rng.uniform(-8, 8, 3)
+        t = ref_t.inverse_dynamics(q, qd, qdd, G, np.zeros(3))
+        errs.append(ref_i.inverse_dynamics(q, qd, qdd, G, np.zeros(3)) - t)
+        spans.append(t)
+    assert np.sqrt(np.mean(np.square(errs))) <= 0.02 * np.ptp(spans)
+    assert "held-out torque error" in printed and "condition number" in printed
+
+
+def _write_csv(path, t, q, tau, names, drop=None):
+    header = ["t"] + [f"q:{n}" for n in names] + [f"tau:{n}" for n in names]
+    if drop:
+        header[header.index(drop)] = "something_else"
+    with path.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(header)
+        for k in range(len(t)):
+            w.writerow([t[k], *q[k], *tau[k]])
+
+
+def test_bad_logs_are_refused_with_the_field_and_the_fix(bench, tmp_path, capsys):
+    truth, _, folder = bench
+    z = dict(np.load(folder / "bench.npz"))
+    names = [str(x) for x in z["joint_names"]]
+    prior = str(folder / "prior.toml")
+    cases = []
+    p = tmp_path / "nan.npz"
+    q = z["q"].copy()
+    q[100, 2] = np.nan
+    np.savez(p, t=z["t"], q=q, tau=z["tau"])
+    cases.append((p, "'q'", "NaN"))
+    p = tmp_path / "repeat.npz"
+    t = z["t"].copy()
+    t[50] = t[49]
+    np.savez(p, t=t, q=z["q"], tau=z["tau"])
+    cases.append((p, "'t'", "strictly increasing"))
+    p = tmp_path / "current.npz"
+    np.savez(p, t=z["t"], q=z["q"], current=z["tau"])
+    cases.append((p, "'current'", "torque constant"))
+    p = tmp_path / "limits.npz"
+    q = z["q"].copy()
+    q[10, 0] = 3.0
+    np.savez(p, t=z["t"], q=q, tau=z["tau"])
+    cases.append((p, "q:", "outside the joint"))
+    p = tmp_path / "still.npz"   # no excitation at all: a robot standing still
+    np.savez(p, t=z["t"], q=np.tile(z["q"][0], (len(z["t"]), 1)), tau=np.tile(z["tau"][0], (len(z["t"]), 1)))
+    cases.append((p, "'excitation'", "not excited"))
+    p = tmp_path / "walking.npz"
+    np.savez(p, t=z["t"], q=z["q"], tau=z["tau"], body_p=np.outer(z["t"], [0.01, 0, 0]))
+    cases.append((p, "'body_p'", "body moves"))
+    p = tmp_path / "short.npz"
+    np.savez(p, t=z["t"][:50], q=z["q"][:50], tau=z["tau"][:50])
+    cases.append((p, "'t'", "only 50 samples"))
+    p = tmp_path / "missing.csv"
+    _write_csv(p, z["t"][:200], z["q"][:200], z["tau"][:200], names, drop=f"tau:{names[4]}")
+    cases.append((p, f"'tau:{names[4]}'", "column missing"))
+    for path, field, problem in cases:
+        out = tmp_path / "out.toml"
+        assert main(["identify", prior, str(path), "-o", str(out), "-q"]) == 2, path.name
+        err = capsys.readouterr().err
+        assert field in err and problem in err and "fix:" in err and "Traceback" not in err, (path.name, err)
+        assert not out.exists()                       # never a description from an unidentifiable fit
+
+
+def test_a_csv_log_identifies_like_the_npz(bench, tmp_path, capsys):
+    truth, _, folder = bench
+    z = dict(np.load(folder / "bench.npz"))
+    names = [str(x) for x in z["joint_names"]]
+    p = tmp_path / "bench.csv"
+    _write_csv(p, z["t"], z["q"], z["tau"], names)
+    out = tmp_path / "from_csv.toml"
+    assert main(["identify", str(folder / "prior.toml"), str(p), "-o", str(out), "-q"]) == 0
+    ref = tmp_path / "from_npz.toml"
+    assert main(["identify", str(folder / "prior.toml"), str(folder / "bench.npz"), "-o", str(ref), "-q"]) == 0
+    for a, b in zip(load_robot(out).leg_models[0].joints, load_robot(ref).leg_models[0].joints):
+        assert abs(float(a.link.mass) - float(b.link.mass)) <= 1e-6 * float(b.link.mass)
+        assert abs(float(a.motor_inertia) - float(b.motor_inertia)) <= 1e-6 * float(b.motor_inertia)
