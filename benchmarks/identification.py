@@ -2,7 +2,9 @@
 perturbed as far as CAD data are off, the planned excitation logged on a MuJoCo bench built from the truth,
 `hexgen identify` from the prior, with and without sensor noise.
 
-    .venv/bin/python benchmarks/identification.py      # ~3 min; writes results_identification.json, docs/identification/*.png
+    .venv/bin/python benchmarks/identification.py                        # the hexapod: results_identification.json
+    .venv/bin/python benchmarks/identification.py build/robots/a1.toml   # an imported robot (make import-examples)
+(~2 min each; the plot goes to docs/identification/<robot>_base_parameters.png)
 """
 
 from __future__ import annotations
@@ -32,12 +34,12 @@ NOISE = [(0.0, 0.0), (1e-4, 0.002), (5e-4, 0.01)]   # (joint angle std rad, torq
 G = np.array([0.0, 0.0, -9.81])
 
 
-def main_figures() -> dict:
-    truth = load_robot(PAPER)
+def main_figures(config: Path = PAPER) -> dict:
+    truth = load_robot(config)
     out = {"date": time.strftime("%Y-%m-%d"), "robot": truth.name, "runs": []}
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        (tmp / "prior.toml").write_text(perturbed_description(PAPER.read_text(), truth, seed=42))
+        (tmp / "prior.toml").write_text(perturbed_description(config.read_text(), truth, seed=42))
         prior = load_robot(tmp / "prior.toml")
         t0 = time.perf_counter()
         assert main(["identify", str(tmp / "prior.toml"), "--plan-excitation", "-o", str(tmp / "exc.npz"), "-q"]) == 0
@@ -98,13 +100,15 @@ def plot(res: dict, folder: Path) -> None:
     ax.set_ylabel("error vs truth (%)")
     ax.set_ylim(-60, 60)
     ax.legend(fontsize=7)
-    ax.set_title("paper hexapod: base parameters (|true| > 1 % of the largest), ±2 % dashed")
+    ax.set_title(f"{res['robot']}: base parameters of leg 0 (|true| > 1 % of the largest), ±2 % dashed")
     fig.tight_layout()
     folder.mkdir(parents=True, exist_ok=True)
-    fig.savefig(folder / "base_parameters.png", dpi=110)
+    fig.savefig(folder / ("base_parameters.png" if res["robot"] == "hexapod_paper" else f"{res['robot']}_base_parameters.png"), dpi=110)
 
 
 if __name__ == "__main__":
-    res = main_figures()
-    (ROOT / "benchmarks" / "results_identification.json").write_text(json.dumps(res, indent=1) + "\n")
+    config = Path(sys.argv[1]).resolve() if len(sys.argv) > 1 else PAPER
+    res = main_figures(config)
+    name = "results_identification.json" if config == PAPER else f"results_identification_{res['robot']}.json"
+    (ROOT / "benchmarks" / name).write_text(json.dumps(res, indent=1) + "\n")
     plot(res, ROOT / "docs" / "identification")

@@ -6,6 +6,7 @@ and the test's own parameter conversion), plus the bad logs the issue lists."""
 from __future__ import annotations
 
 import csv
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -157,3 +158,45 @@ def test_a_csv_log_identifies_like_the_npz(bench, tmp_path, capsys):
     for a, b in zip(load_robot(out).leg_models[0].joints, load_robot(ref).leg_models[0].joints):
         assert abs(float(a.link.mass) - float(b.link.mass)) <= 1e-6 * float(b.link.mass)
         assert abs(float(a.motor_inertia) - float(b.motor_inertia)) <= 1e-6 * float(b.motor_inertia)
+
+
+def test_identification_of_an_imported_robot_on_a_bench_built_from_its_urdf(a1, tmp_path):
+    """A1: the truth is MuJoCo's compile of the original URDF (bench.py), the prior the imported description
+    perturbed; parameters above 1 % of their unit's largest within 2 % (noise-free), torques within 2 %."""
+    from hexgen.identify.excitation import plan_excitation
+    from hexgen.symbolic.base_parameters import base_parameters
+    truth = a1[0]
+    prior_path = tmp_path / "prior.toml"
+    prior_path.write_text(perturbed_description(Path(truth.source).read_text(), truth, seed=7))
+    prior = load_robot(prior_path)
+    _, prior_lib = build_model(prior, tmp_path / "prior_lib")
+    leg0 = truth.legs[0].model.joints
+    traj, cond = plan_excitation(lambda q, qd, qdd, g: prior_lib.leg_regressor(0, q, qd, qdd, g),
+                                 [jt.lower.radians for jt in leg0], [jt.upper.radians for jt in leg0],
+                                 None if any(jt.velocity_max is None for jt in leg0) else [float(jt.velocity_max) for jt in leg0],
+                                 restarts=1, maxiter=400,
+                                 sizes=prior_lib.leg_base_parameters(0))
+    assert cond < 50
+    log = bench_log(truth, lambda j, q, qd, qdd, g: prior_lib.leg_inverse_dynamics(j, q, qd, qdd, g, np.zeros(3)),
+                    [traj] * truth.num_legs, duration=20.0)
+    np.savez(tmp_path / "bench.npz", **log)
+    out = tmp_path / "identified.toml"
+    assert main(["identify", str(prior_path), str(tmp_path / "bench.npz"), "-o", str(out), "-q"]) == 0
+    identified = load_robot(out)
+    rng = np.random.default_rng(1)
+    for j in range(truth.num_legs):
+        base = base_parameters(truth.legs[j].model)
+        cols = [b.column for b in base.base]
+        want, got = numeric_base_values(truth.legs[j], cols), numeric_base_values(identified.legs[j], cols)
+        unit = ["mass" if b.name[0] == "M" and b.name[1] not in "XYZ" else "moment" if b.name[0] == "M" else "inertia"
+                for b in base.base]
+        scale = {u: max(abs(w) for w, uu in zip(want, unit) if uu == u) for u in set(unit)}
+        big = [k for k in range(len(cols)) if abs(want[k]) > 0.01 * scale[unit[k]]]
+        assert len(big) >= 10
+        for k in big:
+            assert abs(got[k] - want[k]) <= 0.02 * abs(want[k]), (j, base.base[k].name, got[k], want[k])
+        ref_t, ref_i = LegReference(truth.legs[j]), LegReference(identified.legs[j])
+        states = [(rng.uniform(-0.5, 0.5, 3), rng.uniform(-2, 2, 3), rng.uniform(-8, 8, 3)) for _ in range(100)]
+        tt = np.array([ref_t.inverse_dynamics(*s, G, np.zeros(3)) for s in states])
+        ti = np.array([ref_i.inverse_dynamics(*s, G, np.zeros(3)) for s in states])
+        assert np.sqrt(np.mean((ti - tt) ** 2)) <= 0.02 * np.ptp(tt)

@@ -1,6 +1,7 @@
 """A MuJoCo test bench for identification: the platform welded to the world, every leg in the air
-following its exciting trajectory, the plant built from the TRUE robot (hexgen's MJCF export: the
-description's masses, inertias and rotor inertias as MuJoCo armature), the controller a computed torque
+following its exciting trajectory, the plant built from the TRUE robot -- an imported robot's ORIGINAL
+URDF compiled by MuJoCo (its damping and friction zeroed: the rigid body is the truth), else hexgen's MJCF
+export (the description's masses, inertias and rotor inertias as armature) --, the controller a computed torque
 with the PRIOR model (``prior_inverse_dynamics``, e.g. the prior's generated hx_leg_inverse_dynamics)
 plus PD. The log holds what a robot
 records -- time, joint angles and the applied joint torques, optionally with sensor noise -- and the
@@ -16,6 +17,33 @@ from ..export.mjcf import robot_to_mjcf
 G_LEVEL = np.array([0.0, 0.0, -9.81])
 
 
+def _bench_model(robot, timestep: float):
+    """(MjModel with one motor per leg joint in description order, qpos and dof addresses of those joints)."""
+    import mujoco
+    if robot.urdf is None:
+        model = mujoco.MjModel.from_xml_string(robot_to_mjcf(robot, fixed_base=True, contacts=False, timestep=timestep))
+        return model, np.arange(model.nq), np.arange(model.nv)
+    from lxml import etree
+    from ..check.mujoco_urdf import stripped_urdf
+    root = stripped_urdf(robot)
+    extension = etree.SubElement(root, "mujoco")
+    etree.SubElement(extension, "compiler", fusestatic="true", discardvisual="true", balanceinertia="false")
+    spec = mujoco.MjSpec.from_string(etree.tostring(root).decode())   # the root link stays welded to the world
+    names = [name for leg in robot.legs for name in robot.urdf.leg(leg.name).joints]
+    for joint in spec.joints:
+        joint.damping = np.zeros_like(joint.damping)
+        joint.frictionloss, joint.armature = 0.0, 0.0
+    for name in names:
+        spec.add_actuator(name=f"motor_{name}", target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+    spec.option.timestep = timestep
+    model = spec.compile()
+    # no contacts and no joint-limit forces (the planned motion stays inside the limits): every torque on a
+    # joint is its motor's, which the log records
+    model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT | mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
+    ids = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name) for name in names]
+    return model, np.array([model.jnt_qposadr[i] for i in ids]), np.array([model.jnt_dofadr[i] for i in ids])
+
+
 def bench_log(true_robot, prior_inverse_dynamics, trajectories, duration: float, rate: float = 1000.0, substeps: int = 2,
               q_noise: float = 0.0, tau_noise: float = 0.0, seed: int = 0, kp: float = 400.0, kv: float = 40.0) -> dict:
     """{"t", "q", "tau", "joint_names"}: (T,), (T, N) rad, (T, N) N*m. trajectories: one Excitation per leg;
@@ -23,20 +51,19 @@ def bench_log(true_robot, prior_inverse_dynamics, trajectories, duration: float,
 
     q_noise (rad) and tau_noise (N*m): standard deviations of white noise added to the logged values."""
     import mujoco
-    model = mujoco.MjModel.from_xml_string(robot_to_mjcf(true_robot, fixed_base=True, contacts=False,
-                                                         timestep=1.0 / (rate * substeps)))
+    model, qadr, dadr = _bench_model(true_robot, 1.0 / (rate * substeps))
     data = mujoco.MjData(model)
     n, L = true_robot.leg_dof, true_robot.num_legs
     g = np.array([0.0, 0.0, -float(true_robot.gravity)])
     desired = [traj.at(0.0) for traj in trajectories]
-    data.qpos[:] = np.concatenate([d[0][0] for d in desired])
-    data.qvel[:] = np.concatenate([d[1][0] for d in desired])
+    data.qpos[qadr] = np.concatenate([d[0][0] for d in desired])
+    data.qvel[dadr] = np.concatenate([d[1][0] for d in desired])
     mujoco.mj_forward(model, data)
     steps = int(round(duration * rate))
     t_log, q_log, tau_log = np.zeros(steps), np.zeros((steps, n * L)), np.zeros((steps, n * L))
     for k in range(steps):
         t = k / rate
-        q, qd = data.qpos.copy(), data.qvel.copy()
+        q, qd = data.qpos[qadr].copy(), data.qvel[dadr].copy()
         tau = np.zeros(n * L)
         for j, traj in enumerate(trajectories):
             s = slice(n * j, n * j + n)

@@ -17,8 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from ..control.joint_space import joint_state
-from ..description import DescriptionError
 from ..control.stability import convex_hull, loaded_legs, margin
+from ..description import DescriptionError
 from .plants import ModelPlant, make_mujoco_plant
 from .rolling import RollingFeet
 from .setup import build_library, check_reachable, check_stability, make_plan, mismatched, stand_pose

@@ -68,9 +68,9 @@ class Terrain:
         return float((1 - a) * (1 - b) * Z[i, j] + a * (1 - b) * Z[i, j + 1] + (1 - a) * b * Z[i + 1, j] + a * b * Z[i + 1, j + 1])
 
     def away_from_edges(self, x: float, y: float, clearance: float) -> tuple[float, float]:
-        """The point nearest (x, y) at least ``clearance`` (m) inside its step tile's edges, so that a sphere
-        foot lands on the tile's top and not on its corner (a slanted contact normal that slips); other
-        terrains: (x, y) unchanged."""
+        """The point nearest (x, y) at least ``clearance`` (m) from an edge -- inside its tile's edges on
+        ``steps``, on its own side of the edge line on ``step`` -- so that a sphere foot lands on a top and
+        not on a corner (a slanted contact normal that slips); other terrains: (x, y) unchanged."""
         if self.kind == "step":   # off the step's edge line, on the side the point is
             u = (x - self.centre[0]) * self.direction[0] + (y - self.centre[1]) * self.direction[1]
             shift = math.copysign(clearance, u if u != 0 else 1.0) - u if abs(u) < clearance else 0.0
