@@ -145,7 +145,8 @@ def _identify(robot, lib, log, args, say) -> int:
     for model, fit, pi_c, err in report:
         comment.append(f"  {model.name}: condition number {fit.condition:.3g}, held-out torque error "
                        f"{100 * err['consistent']:.2f} % RMS of the range (prior {100 * err['prior']:.2f} %)"
-                       + (f"; not excited by this log, left at the prior: {', '.join(fit.unobserved)}" if fit.unobserved else ""))
+                       + (f"; no motion on a level bench excites {', '.join(fit.unobserved)} (kept near the prior)"
+                          if fit.unobserved else ""))
     out_text = updated_text(Path(args.config).read_text(), identified, comment)
     check_round_trip(out_text, Path(args.output), identified)
     write_file_atomically(Path(args.output), out_text, "-o")

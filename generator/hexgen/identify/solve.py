@@ -29,7 +29,7 @@ class Fit:
     prior: np.ndarray               # the description's pi_b
     ols: np.ndarray                 # weighted least squares
     rel_std: np.ndarray             # % (of |ols|), from the residual and (W^T W)^-1
-    unobserved: list[str]           # columns no motion excites under this gravity (left at the prior)
+    unobserved: list[str]           # columns no motion excites under this gravity (least squares: the prior)
     condition: float                # of the observed columns scaled to unit norm
     rows: int
     W: np.ndarray                   # fit rows (weighted), for the consistent solve
