@@ -200,3 +200,27 @@ def test_identification_of_an_imported_robot_on_a_bench_built_from_its_urdf(a1, 
         tt = np.array([ref_t.inverse_dynamics(*s, G, np.zeros(3)) for s in states])
         ti = np.array([ref_i.inverse_dynamics(*s, G, np.zeros(3)) for s in states])
         assert np.sqrt(np.mean((ti - tt) ** 2)) <= 0.02 * np.ptp(tt)
+
+
+def test_a_layout_the_rewriter_cannot_fill_is_refused_before_writing(bench, tmp_path, capsys):
+    """Links written as inline tables (valid, but not the layout identify rewrites): a clear error, no file."""
+    _, _, folder = bench
+    lines, out, i = (folder / "prior.toml").read_text().splitlines(), [], 0
+    while i < len(lines):
+        if lines[i].strip().startswith("[leg_models.") and lines[i].strip().endswith(".joints.link]"):
+            body, i = [], i + 1
+            while i < len(lines) and not lines[i].startswith("["):
+                if "=" in lines[i] and not lines[i].strip().startswith("#"):
+                    body.append(lines[i].split("#")[0].strip())
+                i += 1
+            out.append("link = { " + ", ".join(body) + " }")
+            continue
+        out.append(lines[i])
+        i += 1
+    inline = tmp_path / "inline.toml"
+    inline.write_text("\n".join(out) + "\n")
+    load_robot(inline)   # a valid description
+    target = tmp_path / "identified.toml"
+    assert main(["identify", str(inline), str(folder / "bench.npz"), "-o", str(target), "-q"]) == 2
+    err = capsys.readouterr().err
+    assert "'leg_models'" in err and "could not be written" in err and "fix:" in err and not target.exists()

@@ -8,6 +8,8 @@ matches the NumPy Newton-Euler at random joint angles (and its base parameters t
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -35,7 +37,7 @@ LENGTHS = st.floats(-0.2, 0.2, allow_nan=False).map(lambda x: f"{_plain(x)!r} m"
 @st.composite
 def link(draw):
     a, b = draw(st.floats(1e-4, 1e-2)), draw(st.floats(1e-4, 1e-2))
-    c = draw(st.floats(abs(a - b) * 1.01 + 1e-6, (a + b) * 0.99))
+    c = abs(a - b) + draw(st.floats(0.05, 0.95)) * 2 * min(a, b)   # strictly between |a - b| and a + b
     com = [_plain(draw(st.floats(-0.1, 0.1))) for _ in range(3)]
     return (f'mass = "{draw(st.floats(0.01, 2.0))!r} kg"\n'
             f'com = {{ unit = "m", xyz = [{com[0]!r}, {com[1]!r}, {com[2]!r}] }}\n'
@@ -82,11 +84,18 @@ def test_random_valid_descriptions_generate_build_and_match_numpy(tmp_path_facto
         # regressor against the generated inverse dynamics
         base = base_parameters(leg.model)
         check = check_base_parameters(leg, base, samples=12, seed=seed % 1000)
-        assert check.ok, (leg.name, check)
+        # the combinations hold for every geometry; the count too, unless two axes are within 1e-3 rad of
+        # parallel or perpendicular without being so: a parameter identifiable in exact arithmetic then moves
+        # the torques by ~1e-7 of the others and a QR at double precision sees a lower rank
+        near = any(0 < abs(v) < 1e-3 for jt in leg.model.joints[1:]
+                   for v in (math.sin(jt.alpha.radians), math.cos(jt.alpha.radians)))
+        assert check.combination_error < 1e-9 and (check.ok or near), (leg.name, check)
         q, qd, qdd = rng.uniform(-2, 2, (3, leg.model.dof))
         tau = lib.leg_inverse_dynamics(j, q, qd, qdd, np.array([0.0, 0.0, -9.81]), np.zeros(3))
         Y = lib.leg_regressor(j, q, qd, qdd, np.array([0.0, 0.0, -9.81]))
-        assert np.abs(Y @ lib.leg_base_parameters(j) - tau).max() <= 1e-11 * max(np.abs(tau).max(), 1.0)
+        pi_b = lib.leg_base_parameters(j)
+        # round-off relative to the terms summed (random geometries cancel large ones)
+        assert np.abs(Y @ pi_b - tau).max() <= 1e-11 * max((np.abs(Y) @ np.abs(pi_b)).max(), 1.0)
         ref = LegReference(leg)
         for _ in range(3):
             q = rng.uniform(-2, 2, leg.model.dof)

@@ -107,6 +107,7 @@ def _save_npz(path: Path, arrays: dict) -> None:
 
 
 def _identify(robot, lib, log, args, say) -> int:
+    from .description import DescriptionError
     from .identify.consistency import consistent_fit
     from .identify.log import LogError
     from .identify.solve import filtered_states, fit_model, least_excited, prediction_error
@@ -148,7 +149,12 @@ def _identify(robot, lib, log, args, say) -> int:
                        + (f"; no motion on a level bench excites {', '.join(fit.unobserved)} (kept near the prior)"
                           if fit.unobserved else ""))
     out_text = updated_text(Path(args.config).read_text(), identified, comment)
-    check_round_trip(out_text, Path(args.output), identified)
+    try:
+        check_round_trip(out_text, Path(args.output), identified)
+    except ValueError as e:   # a layout the rewriter does not know (e.g. links as inline tables): nothing written
+        raise DescriptionError(args.config, "leg_models", f"the identified values could not be written into this "
+                               f"file's layout ({e})", "write each link as a [leg_models.MODEL.joints.link] table "
+                               "with mass, com and inertia, as hexgen import does") from None
     write_file_atomically(Path(args.output), out_text, "-o")
     _print_report(robot, report)
     print(f"wrote {args.output}: regenerate with `hexgen generate {args.output} -o FOLDER`, check with `hexgen verify {args.output}`")
