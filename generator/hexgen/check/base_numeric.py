@@ -12,7 +12,7 @@ W = W_b P, the same combinations.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
@@ -92,10 +92,6 @@ def check_base_parameters(leg: Leg, base, samples: int = 60, seed: int = 0) -> B
     P = np.array(base.coefficients())
     err = float(np.abs(W - Wb @ P).max() / scale)
     return BaseCheck(rank, len(cols), independent, err, float(sv[0] / sv[-1]) if sv[-1] > 0 else float("inf"))
-
-
-def with_model(leg: Leg, model) -> Leg:
-    return replace(leg, model=model)
 
 
 def description_parameters(leg: Leg) -> np.ndarray:

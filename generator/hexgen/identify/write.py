@@ -9,6 +9,7 @@ import re
 import numpy as np
 
 from ..description.loader import load_robot_text
+from ..description.urdf_toml import num
 from ..symbolic.regressor import KINDS
 
 _HEADER = re.compile(r"^\s*\[\[?\s*([^\]]+?)\s*\]\]?\s*(#.*)?$")
@@ -27,11 +28,6 @@ def link_values(x: np.ndarray) -> list[dict]:
         I_c = I_O - m * (c @ c * np.eye(3) - np.outer(c, c))
         out.append({"mass": m, "com": c, "inertia": I_c, "motor_inertia": max(float(p["IA"]), 0.0)})
     return out
-
-
-def _num(v: float) -> str:
-    text = f"{float(v):.12g}"
-    return "0" if text in ("-0", "0") else text
 
 
 def _replace_keys(lines: list[str], start: int, end: int, values: dict[str, str]) -> list[str]:
@@ -70,15 +66,15 @@ def updated_text(text: str, identified: dict[str, list[dict]], comment: list[str
         if model in identified and len(parts) == 3:          # [[leg_models.M.joints]]
             joint_of[model] = joint_of.get(model, -1) + 1
             v = identified[model][joint_of[model]]
-            out += _replace_keys(lines, i + 1, nxt, {"motor_inertia": f'"{_num(v["motor_inertia"])} kg*m^2"'})
+            out += _replace_keys(lines, i + 1, nxt, {"motor_inertia": f'"{num(v["motor_inertia"])} kg*m^2"'})
         elif model in identified and parts[3:] == ["link"]:   # [leg_models.M.joints.link]
             v = identified[model][joint_of[model]]
             I = v["inertia"]
             out += _replace_keys(lines, i + 1, nxt, {
-                "mass": f'"{_num(v["mass"])} kg"',
-                "com": '{ unit = "m", xyz = [' + ", ".join(_num(c) for c in v["com"]) + "] }",
+                "mass": f'"{num(v["mass"])} kg"',
+                "com": '{ unit = "m", xyz = [' + ", ".join(num(c) for c in v["com"]) + "] }",
                 "inertia": '{ unit = "kg*m^2", matrix = [' + ", ".join(
-                    "[" + ", ".join(_num(I[r, c]) for c in range(3)) + "]" for r in range(3)) + "] }"})
+                    "[" + ", ".join(num(I[r, c]) for c in range(3)) + "]" for r in range(3)) + "] }"})
         else:
             out += lines[i + 1:nxt]
     return "\n".join(["# " + c if c else "#" for c in comment] + [""] + out).rstrip() + "\n"
