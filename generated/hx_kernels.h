@@ -35,6 +35,7 @@ int hxk_paper_leg_ik(const hx_real **arg, hx_real **res);  /* 47 ops */
 int hxk_paper_leg_regressor(const hx_real **arg, hx_real **res);  /* 184 ops */
 int hxk_robot_inverse_dynamics(const hx_real **arg, hx_real **res);  /* 2116 ops */
 int hxk_robot_inverse_dynamics_unloaded(const hx_real **arg, hx_real **res);  /* 1864 ops */
+int hxk_robot_regressor(const hx_real **arg, hx_real **res);  /* 3339 ops */
 
 #ifdef __cplusplus
 }

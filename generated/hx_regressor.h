@@ -56,6 +56,39 @@ int hx_leg_regressor(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_L
                      const hx_real qdd[HX_LEG_DOF], const hx_real g[3],
                      hx_real Y[HX_LEG_DOF * HX_MAX_BASE_PARAMETERS]);
 
+/*
+ * The full robot: [tau; W] = Y_r pi_r, tau the joint torques of all legs (N*m, leg-major) and W the residual
+ * wrench on the platform (force in N, then moment about the body-frame origin in N*m, body frame) of
+ * hx_robot_inverse_dynamics_unloaded; the foot forces of hx_robot_inverse_dynamics add known terms that
+ * stay outside. pi_r: the full robot's base parameters, the platform's 10 first ("XX0R" ... "M0R": inertia
+ * about the body-frame origin, first moment, mass, each with what the legs' first links group into it),
+ * then every leg's, named "<leg>.<parameter>" (docs/identification.md). Measured torques AND base wrench
+ * identify the trunk; the torques alone do not see the platform's parameters.
+ */
+#define HX_ROBOT_BASE_PARAMETERS 154
+#define HX_ROBOT_REGRESSOR_ROWS (HX_NUM_JOINTS + 6)
+
+/* Name of the robot's base parameter k, or NULL for k outside [0, HX_ROBOT_BASE_PARAMETERS). */
+const char *hx_robot_base_parameter_name(int k);
+
+/* The description's robot base parameters (units as their names say). Returns HX_OK or HX_ERR_NULL. */
+int hx_robot_base_parameters(hx_real pi_r[HX_ROBOT_BASE_PARAMETERS]);
+
+/*
+ * Base regressor of the full robot, every foot unloaded:
+ *   q, qd, qdd [HX_NUM_JOINTS]  joint angles (rad), rates (rad/s), accelerations (rad/s^2), leg-major
+ *   g[3]       gravity acceleration, body frame (m/s^2)
+ *   omega[3], domega[3]  platform angular velocity (rad/s) and acceleration (rad/s^2), body frame
+ *   accel[3]   linear acceleration of the body-frame origin, body frame (m/s^2)
+ *   Y[HX_ROBOT_REGRESSOR_ROWS * HX_ROBOT_BASE_PARAMETERS]  row-major: rows 0 .. HX_NUM_JOINTS-1 the joint
+ *              torques, then W's force x y z and moment x y z; column k is d(row) / d pi_r[k]
+ * Returns HX_OK, HX_ERR_NULL, HX_ERR_NONFINITE_INPUT or HX_ERR_NONFINITE_OUTPUT (Y zeroed on every error).
+ */
+int hx_robot_regressor(const hx_real q[HX_NUM_JOINTS], const hx_real qd[HX_NUM_JOINTS],
+                       const hx_real qdd[HX_NUM_JOINTS], const hx_real g[3], const hx_real omega[3],
+                       const hx_real domega[3], const hx_real accel[3],
+                       hx_real Y[HX_ROBOT_REGRESSOR_ROWS * HX_ROBOT_BASE_PARAMETERS]);
+
 #ifdef __cplusplus
 }
 #endif

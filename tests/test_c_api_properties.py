@@ -196,3 +196,50 @@ def test_the_reported_float_cases_are_no_wrong_success(build):
             check_fdp_promise(robot, refs, q, contact, W, 0.6, tau_max, 0, 0.0, res, TOL[precision])
         statuses.append(res.status)
     assert statuses[1] == HX_OK
+
+
+regressor_values = st.one_of(st.floats(-10, 10), st.sampled_from([0.0, 1e-300, 1e20, -1e20, 1e200, math.inf, -math.inf, math.nan]))
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(leg=st.integers(0, 5), values=st.lists(regressor_values, min_size=12, max_size=12),
+       robot_values=st.lists(regressor_values, min_size=9, max_size=9), spread=st.integers(0, 53))
+def test_regressors_ok_means_the_reference_torques(build, leg, values, robot_values, spread):
+    """hx_leg_regressor / hx_robot_regressor on random, extreme and non-finite inputs: HX_OK comes with a finite
+    Y whose product with the base parameters is the NumPy Newton-Euler's torques (and wrench) within the
+    precision's budget; any other status with Y zeroed."""
+    robot, lib, real, refs = build
+    from hexgen.check.reference import RobotReference
+    with np.errstate(over="ignore"):   # the values as the build sees them: 1e200 is inf in float
+        v = np.array(values).astype(lib._dtype).astype(float)
+        robot_values = np.array(robot_values).astype(lib._dtype).astype(float)
+    q, qd, qdd, g = v[0:3], v[3:6], v[6:9], v[9:12]
+    status, (Y,) = lib.call("hx_leg_regressor", leg, q, qd, qdd, g)
+    tol = {"double": 1e-9, "float": 2e-3}[real]
+    if status == HX_OK:
+        assert np.all(np.isfinite(Y))
+        want = refs[leg].inverse_dynamics(q, qd, qdd, g, np.zeros(3))
+        got = lib.leg_regressor(leg, q, qd, qdd, g).astype(float) @ lib.leg_base_parameters(leg).astype(float)
+        if np.all(np.isfinite(want)):
+            assert np.abs(got - want).max() <= tol * max(1.0, np.abs(want).max()), (got, want)
+    else:
+        assert status in (HX_ERR_NONFINITE_INPUT, HX_ERR_NONFINITE_OUTPUT) and np.all(Y == 0)
+        assert status == HX_ERR_NONFINITE_OUTPUT or not np.all(np.isfinite(v))
+    # the full robot: one extreme value spread over a random joint set, the rest moderate
+    rng = np.random.default_rng(spread)
+    N = lib.num_joints
+    Q, QD, QDD = (rng.uniform(-2, 2, N) for _ in range(3))
+    QD[rng.integers(0, N)] = robot_values[0]
+    QDD[rng.integers(0, N)] = robot_values[1]
+    Q[rng.integers(0, N)] = robot_values[2]
+    gw = np.array(robot_values[3:9])
+    g3, w, dw, a = gw[0:3], gw[3:6], rng.uniform(-3, 3, 3), rng.uniform(-3, 3, 3)
+    status, (Y,) = lib.call("hx_robot_regressor", Q, QD, QDD, g3, w, dw, a)
+    if status == HX_OK:
+        assert np.all(np.isfinite(Y))
+        want = np.concatenate(RobotReference(robot).inverse_dynamics(Q, QD, QDD, np.zeros(3 * robot.num_legs), g3, w, dw, a))
+        got = Y.reshape(N + 6, -1).astype(float) @ lib.robot_base_parameters().astype(float)
+        if np.all(np.isfinite(want)):
+            assert np.abs(got - want).max() <= tol * max(1.0, np.abs(want).max())
+    else:
+        assert status in (HX_ERR_NONFINITE_INPUT, HX_ERR_NONFINITE_OUTPUT) and np.all(Y == 0)

@@ -68,6 +68,32 @@ def test_float_kernels_within_budget(float_build):
     assert all(v <= 1e-4 for v in worst.values()), worst
 
 
+def test_float_regressors_within_budget(float_build):
+    """hx_leg_regressor and hx_robot_regressor in float, times the (double) base parameters, against the
+    double NumPy Newton-Euler: within 1e-4 of the torque (and wrench) scale."""
+    from hexgen.check.reference import RobotReference
+    robot, _, lib, _ = float_build
+    rng = np.random.default_rng(6)
+    ref = RobotReference(robot)
+    pi_r = lib.robot_base_parameters().astype(float)
+    worst_leg = worst_robot = 0.0
+    for _ in range(20):
+        q = rng.uniform(-np.pi, np.pi, lib.num_joints).astype(np.float32).astype(float)
+        qd, qdd = (rng.normal(0, s, lib.num_joints).astype(np.float32).astype(float) for s in (2.0, 10.0))
+        g = np.array([0.0, 0.0, -9.81], dtype=np.float32).astype(float)
+        w, dw, a = (rng.normal(0, s, 3).astype(np.float32).astype(float) for s in (1.0, 3.0, 3.0))
+        n = robot.leg_dof
+        for j, leg in enumerate(ref.legs):
+            s = slice(j * n, (j + 1) * n)
+            want = leg.inverse_dynamics(q[s], qd[s], qdd[s], g, np.zeros(3))
+            got = lib.leg_regressor(j, q[s], qd[s], qdd[s], g).astype(float) @ lib.leg_base_parameters(j).astype(float)
+            worst_leg = max(worst_leg, np.abs(got - want).max() / np.abs(want).max())
+        want = np.concatenate(ref.inverse_dynamics(q, qd, qdd, np.zeros(3 * robot.num_legs), g, w, dw, a))
+        got = lib.robot_regressor(q, qd, qdd, g, w, dw, a).astype(float) @ pi_r
+        worst_robot = max(worst_robot, np.abs(got - want).max() / np.abs(want).max())
+    assert worst_leg <= 1e-4 and worst_robot <= 1e-4, (worst_leg, worst_robot)
+
+
 def test_float_fdp_matches_double(float_build, paper, quadruped):
     robot, _, lib32, _ = float_build
     _, _, lib64 = paper if robot.num_legs == 6 else quadruped

@@ -102,3 +102,5 @@ def test_info_prints_the_base_parameters():
     assert r.returncode == 0, r.stderr
     assert "18 base parameters of 33 standard ones" in r.stdout
     assert "ZZ1R = ZZ1 + IA1 + YY2 + YY3 + 0.04*M3" in r.stdout
+    assert "full robot: 154 base parameters of 208 standard ones" in r.stdout
+    assert "M0R = M0 + front_left.M1 + front_left.M2 + front_left.M3 + rear_left.M1" in r.stdout

@@ -32,4 +32,22 @@ def cmd_info(args) -> int:
                   "Khalil & Bennis grouping, docs/identification.md):")
             for line, value in zip(base.formulas(), base.values()):
                 print(f"      {line}    [{value:.6g}]")
+    if args.base_parameters:
+        _print_robot_base_parameters(robot)
     return 0
+
+
+def _print_robot_base_parameters(robot) -> None:
+    """The full robot's (floating base, joint torques + base wrench): the platform's and the first leg's;
+    the other legs' have the same form with their own names."""
+    from .symbolic.robot_regressor import robot_base_parameters
+    base = robot_base_parameters(robot)
+    first = robot.legs[0].name
+    print(f"  full robot: {len(base.base)} base parameters of {len(base.standard)} standard ones (floating base, "
+          "joint torques and base wrench; the platform's first, then every leg's):")
+    for b, line, value in zip(base.base, base.formulas(), base.values()):
+        if "." not in b.name or b.name.startswith(first + "."):
+            print(f"      {line}    [{value:.6g}]")
+    if robot.num_legs > 1:
+        print(f"      ... and the same {8 * robot.leg_dof} for each of the "
+              f"other legs ({', '.join(leg.name for leg in robot.legs[1:])})")

@@ -15,6 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .runtime_regressor import RegressorCalls
+
 class HexgenStatusError(RuntimeError):
     def __init__(self, function: str, status: int, message: str):
         self.function, self.status = function, status
@@ -89,7 +91,7 @@ class ControlResult:
         self.fdp_iterations = int(out.fdp_iterations)
 
 
-class HexgenLibrary:
+class HexgenLibrary(RegressorCalls):
     """One loaded build of a generated model."""
 
     def __init__(self, library: str | Path, manifest: str | Path):
@@ -126,15 +128,7 @@ class HexgenLibrary:
             "hx_leg_model": (True, (n, n, 3), (self._model_size,)),
             "hx_robot_model": (False, (n * L, n * L, 3), (self._model_size * L,)),
         }
-        self.max_base_parameters: int = info.get("max_base_parameters", 0)
-        if self.max_base_parameters:   # hx_regressor.h (absent from folders generated before it)
-            nb = self.max_base_parameters
-            self._signatures["hx_leg_regressor"] = (True, (n, n, n, 3), (n * nb,))
-            self._signatures["hx_leg_base_parameters"] = (True, (), (nb,))
-            self._lib.hx_leg_base_parameter_count.restype = ctypes.c_int
-            self._lib.hx_leg_base_parameter_count.argtypes = [ctypes.c_int]
-            self._lib.hx_leg_base_parameter_name.restype = ctypes.c_char_p
-            self._lib.hx_leg_base_parameter_name.argtypes = [ctypes.c_int, ctypes.c_int]
+        self._register_regressors(info)
         self._fdp_input, self._fdp_output = _fdp_structs(L, n * L, real)
         self._lib.hx_fdp_workspace_bytes.restype = ctypes.c_ulong
         self._fdp_work = ctypes.create_string_buffer(self._lib.hx_fdp_workspace_bytes())
@@ -203,23 +197,6 @@ class HexgenLibrary:
 
     def leg_forward_dynamics(self, leg, q, qd, tau, g, f):
         return self._checked("hx_leg_forward_dynamics", leg, q, qd, tau, g, f)[0]
-
-    def leg_base_parameter_names(self, leg) -> list[str]:
-        count = self._lib.hx_leg_base_parameter_count(int(leg))
-        if count < 0:
-            raise HexgenStatusError("hx_leg_base_parameter_count", -count, self.status_string(-count))
-        return [self._lib.hx_leg_base_parameter_name(int(leg), k).decode() for k in range(count)]
-
-    def leg_base_parameters(self, leg) -> np.ndarray:
-        """The description's base parameters of the leg (hx_regressor.h), one per name."""
-        nb = len(self.leg_base_parameter_names(leg))
-        return self._checked("hx_leg_base_parameters", leg)[0][:nb]
-
-    def leg_regressor(self, leg, q, qd, qdd, g) -> np.ndarray:
-        """Y_b (n x nb): tau = Y_b pi_b on a fixed body, foot unloaded (hx_regressor.h)."""
-        nb = len(self.leg_base_parameter_names(leg))
-        Y = self._checked("hx_leg_regressor", leg, q, qd, qdd, g)[0].reshape(self.leg_dof, self.max_base_parameters)
-        return Y[:, :nb]
 
     def _split_model(self, flat):
         """Flat hx_leg_model_t (or its leading hx_leg_kinematics_t part) -> dict of named arrays."""

@@ -17,9 +17,9 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from ..description.model import Leg
+from ..description.model import Leg, Robot
 from ..symbolic.regressor import KINDS
-from .reference import LegReference
+from .reference import LegReference, RobotReference
 
 _ENTRY = {"XX": (0, 0), "XY": (0, 1), "XZ": (0, 2), "YY": (1, 1), "YZ": (1, 2), "ZZ": (2, 2)}
 
@@ -54,7 +54,28 @@ def numeric_regressor(leg: Leg, q, qd, qdd, g) -> np.ndarray:
         pi[i] += 1.0
         _set_parameters(ref, pi)
         cols.append(ref.inverse_dynamics(q, qd, qdd, g, np.zeros(3)) - tau0)
-    return np.column_stack(cols)
+    return np.column_stack(cols + friction_columns(leg, qd))
+
+
+def friction_columns(leg: Leg, qd) -> list[np.ndarray]:
+    """The joint friction model tau_f,j = FV_j qd_j + FC_j sign(qd_j): FV columns then FC columns, [] for
+    a leg without friction (written here from the model's definition, not from the symbolic code)."""
+    if not leg.model.has_friction:
+        return []
+    qd = np.asarray(qd, float)
+    return list(np.diag(qd).T) + list(np.diag(np.sign(qd)).T)
+
+
+def friction_torque(leg: Leg, qd) -> np.ndarray:
+    """The description's joint friction torques FV qd + FC sign(qd) (zeros without friction)."""
+    qd = np.asarray(qd, float)
+    fv = np.array([float(jt.viscous_friction or 0) for jt in leg.model.joints])
+    fc = np.array([float(jt.coulomb_friction or 0) for jt in leg.model.joints])
+    return fv * qd + fc * np.sign(qd)
+
+
+def _leg_size(leg: Leg) -> int:
+    return (len(KINDS) + (2 if leg.model.has_friction else 0)) * leg.model.dof
 
 
 @dataclass(frozen=True)
@@ -79,7 +100,11 @@ def check_base_parameters(leg: Leg, base, samples: int = 60, seed: int = 0) -> B
         q, qd, qdd = rng.uniform(-np.pi, np.pi, n), rng.uniform(-3, 3, n), rng.uniform(-10, 10, n)
         g = rng.normal(size=3)
         blocks.append(numeric_regressor(leg, q, qd, qdd, 9.81 * g / np.linalg.norm(g)))
-    W = np.vstack(blocks)
+    return _compare(np.vstack(blocks), base)
+
+
+def _compare(W: np.ndarray, base) -> BaseCheck:
+    """Rank of W by QR with column pivoting; the symbolic base columns' independence and W = W_b P."""
     scale = np.abs(W).max()
     _, R, _ = scipy.linalg.qr(W / scale, mode="economic", pivoting=True)
     diag = np.abs(np.diag(R))
@@ -102,6 +127,9 @@ def description_parameters(leg: Leg) -> np.ndarray:
         m, c = float(jt.link.mass), np.array([float(x) for x in jt.link.com])
         I = np.array([[float(x) for x in r] for r in jt.link.inertia]) + m * (c @ c * np.eye(3) - np.outer(c, c))
         out += [I[0, 0], I[0, 1], I[0, 2], I[1, 1], I[1, 2], I[2, 2], *(m * c), m, float(jt.motor_inertia)]
+    if leg.model.has_friction:
+        out += [float(jt.viscous_friction or 0) for jt in leg.model.joints]
+        out += [float(jt.coulomb_friction or 0) for jt in leg.model.joints]
     return np.array(out)
 
 
@@ -113,3 +141,59 @@ def numeric_base_values(leg: Leg, columns, samples: int = 40, seed: int = 0) -> 
     W = np.vstack([numeric_regressor(leg, rng.uniform(-1, 1, n), rng.uniform(-3, 3, n), rng.uniform(-9, 9, n),
                                      rng.normal(size=3) * 5) for _ in range(samples)])
     return np.linalg.lstsq(W[:, list(columns)], W @ description_parameters(leg), rcond=None)[0]
+
+
+def _set_robot_parameters(ref: RobotReference, pi: np.ndarray) -> None:
+    """The platform's 10 (inertia about the origin, first moment, mass) then every leg's 11 per link."""
+    p = dict(zip(KINDS, pi[:10]))
+    for name, (r, s) in _ENTRY.items():
+        ref.I0[r, s] = ref.I0[s, r] = p[name]
+    ref.first_moment0 = np.array([p["MX"], p["MY"], p["MZ"]])
+    ref.m0 = p["M"]
+    offset = 10
+    for leg in ref.legs:
+        _set_parameters(leg, pi[offset:offset + len(KINDS) * leg.n])
+        offset += _leg_size(leg.leg)
+
+
+def numeric_robot_regressor(robot: Robot, q, qd, qdd, g, omega, domega, accel) -> np.ndarray:
+    """(L n + 6) x (10 + 11 L n) standard regressor of the robot ([tau; W], unloaded feet), numerically."""
+    ref = RobotReference(robot)
+    unit = {"M", "XX", "YY", "ZZ"}
+    pi0 = np.array([1.0 if k in unit else 0.0 for k in KINDS[:10]] +
+                   [x for leg in robot.legs for x in [1.0 if k in unit else 0.0 for _ in range(leg.model.dof) for k in KINDS]
+                    + [0.0] * (_leg_size(leg) - len(KINDS) * leg.model.dof)])
+    f, count, N = np.zeros(3 * robot.num_legs), pi0.size, robot.num_legs * robot.leg_dof
+
+    def stacked(pi):
+        _set_robot_parameters(ref, pi)
+        return np.concatenate(ref.inverse_dynamics(q, qd, qdd, f, g, omega, domega, accel))
+    y0 = stacked(pi0)
+    W = np.column_stack([stacked(pi0 + np.eye(count)[i]) - y0 for i in range(count)])
+    offset, n = 10, robot.leg_dof
+    for j, leg in enumerate(robot.legs):   # the reference has no friction: its columns come from the model
+        for k, column in enumerate(friction_columns(leg, qd[j * n:(j + 1) * n])):
+            W[j * n:(j + 1) * n, offset + len(KINDS) * n + k] = column
+        offset += _leg_size(leg)
+    return W
+
+
+def robot_description_parameters(robot: Robot) -> np.ndarray:
+    """The robot's standard parameters (platform first) from its description."""
+    I0 = np.array([[float(x) for x in r] for r in robot.body.inertia])
+    platform = [I0[0, 0], I0[0, 1], I0[0, 2], I0[1, 1], I0[1, 2], I0[2, 2], 0.0, 0.0, 0.0, float(robot.body.mass)]
+    return np.concatenate([platform, *(description_parameters(leg) for leg in robot.legs)])
+
+
+def _random_robot_state(rng, robot: Robot):
+    N = robot.num_legs * robot.leg_dof
+    g = rng.normal(size=3)
+    return (rng.uniform(-np.pi, np.pi, N), rng.uniform(-3, 3, N), rng.uniform(-10, 10, N), 9.81 * g / np.linalg.norm(g),
+            rng.uniform(-2, 2, 3), rng.uniform(-5, 5, 3), rng.uniform(-5, 5, 3))
+
+
+def check_robot_base_parameters(robot: Robot, base, samples: int = 12, seed: int = 0) -> BaseCheck:
+    """As check_base_parameters, for the full robot's regressor (platform moving in all six directions)."""
+    rng = np.random.default_rng(seed)
+    W = np.vstack([numeric_robot_regressor(robot, *_random_robot_state(rng, robot)) for _ in range(samples)])
+    return _compare(W, base)

@@ -166,7 +166,8 @@ class RobotReference:
         self.robot = robot
         self.legs = [LegReference(leg) for leg in robot.legs]
         self.m0 = float(robot.body.mass)
-        self.I0 = np.array([[float(x) for x in r] for r in robot.body.inertia])
+        self.I0 = np.array([[float(x) for x in r] for r in robot.body.inertia])   # about the body-frame origin
+        self.first_moment0 = np.zeros(3)   # m0 times the centre of mass: 0 for a description (origin at the CoG)
 
     def inverse_dynamics(self, q, qd, qdd, f, g, omega, domega, accel):
         n = self.robot.leg_dof
@@ -179,6 +180,7 @@ class RobotReference:
             F_sum += -f1
             M_sum += -n1 + np.cross(o1, -f1)
         omega, domega = np.asarray(omega, float), np.asarray(domega, float)
-        wrench_f = self.m0 * (np.asarray(accel, float) - np.asarray(g, float)) - F_sum
-        wrench_m = self.I0 @ domega + np.cross(omega, self.I0 @ omega) - M_sum
+        a, ms = np.asarray(accel, float) - np.asarray(g, float), self.first_moment0
+        wrench_f = self.m0 * a + np.cross(domega, ms) + np.cross(omega, np.cross(omega, ms)) - F_sum
+        wrench_m = self.I0 @ domega + np.cross(omega, self.I0 @ omega) + np.cross(ms, a) - M_sum
         return np.concatenate(taus), np.concatenate([wrench_f, wrench_m])

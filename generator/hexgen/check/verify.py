@@ -19,6 +19,7 @@ import numpy as np
 from ..description.model import Robot
 from ..runtime import HexgenLibrary
 from . import fdp_checks, mujoco_reference, urdf_checks
+from .base_numeric import friction_torque
 from .reference import LegReference, RobotReference
 from .results import FINITE_DIFF, FLOAT_BUDGET, ROUND_OFF, Accumulator as _Accumulator, CheckResult, State as _State, robot_state as _robot_state
 
@@ -87,16 +88,22 @@ def _against_numpy(robot, lib, samples, seed):
             acc["bias"].add(lib.leg_bias(j, q, qd, g), r.bias(q, qd, g))
             acc["inverse_dynamics"].add(lib.leg_inverse_dynamics(j, q, qd, qdd, g, f), r.inverse_dynamics(q, qd, qdd, g, f))
             acc["forward_dynamics"].add(lib.leg_forward_dynamics(j, q, qd, qdd, g, f), r.forward_dynamics(q, qd, qdd, g, f))
-            if "regressor" in acc:   # Y_b pi_b: the unloaded foot's torques
+            if "regressor" in acc:   # Y_b pi_b: the unloaded foot's torques, plus joint friction if described
                 acc["regressor"].add(lib.leg_regressor(j, q, qd, qdd, g) @ lib.leg_base_parameters(j),
-                                     r.inverse_dynamics(q, qd, qdd, g, np.zeros(3)))
+                                     r.inverse_dynamics(q, qd, qdd, g, np.zeros(3)) + friction_torque(leg, qd))
     rob = _Accumulator("robot_inverse_dynamics", ref, ROUND_OFF)
+    reg = _Accumulator("robot_regressor", ref, ROUND_OFF) if lib.robot_base_parameter_count else None
     rr = RobotReference(robot)
     for _ in range(samples):
         Q, QD, QDD, F, g, w, dw, a = _robot_state(robot, st)
         got = np.concatenate(lib.robot_inverse_dynamics(Q, QD, QDD, F, g, w, dw, a))
         rob.add(got, np.concatenate(rr.inverse_dynamics(Q, QD, QDD, F, g, w, dw, a)))
-    return [a.r for a in acc.values()] + [rob.r] + _base_parameter_rows(robot, seed)
+        if reg is not None:   # Y_r pi_r: every foot unloaded
+            tau, W = rr.inverse_dynamics(Q, QD, QDD, np.zeros_like(F), g, w, dw, a)
+            n = robot.leg_dof
+            tau = tau + np.concatenate([friction_torque(leg, QD[k * n:(k + 1) * n]) for k, leg in enumerate(robot.legs)])
+            reg.add(lib.robot_regressor(Q, QD, QDD, g, w, dw, a) @ lib.robot_base_parameters(), np.concatenate([tau, W]))
+    return [a.r for a in acc.values()] + [rob.r] + ([reg.r] if reg else []) + _base_parameter_rows(robot, seed)
 
 
 def _base_parameter_rows(robot, seed) -> list[CheckResult]:
@@ -109,7 +116,12 @@ def _base_parameter_rows(robot, seed) -> list[CheckResult]:
         check = check_base_parameters(leg, base_parameters(leg.model), samples=30, seed=seed)
         worst = max(worst, check.combination_error if check.rank == check.symbolic_count and check.independent else 1.0)
         legs += 1
-    return [CheckResult("base_parameters", "QR of the NumPy regressor", legs, worst, worst, 1e-9)]
+    from ..symbolic.robot_regressor import robot_base_parameters
+    from .base_numeric import check_robot_base_parameters
+    whole = check_robot_base_parameters(robot, robot_base_parameters(robot), samples=8, seed=seed)
+    error = whole.combination_error if whole.rank == whole.symbolic_count and whole.independent else 1.0
+    return [CheckResult("base_parameters", "QR of the NumPy regressor", legs, worst, worst, 1e-9),
+            CheckResult("robot_base_parameters", "QR of the NumPy regressor", 1, error, error, 1e-9)]
 
 
 def _identities(robot, lib, samples, seed):

@@ -205,6 +205,10 @@ def load_robot_text(text: str, path: Path) -> Robot:
     return Robot(name, str(path), gravity, friction, body, used, tuple(legs), urdf)
 
 
+# Optional joint fields: the URDF's velocity limit, and joint friction for identification (model.Joint).
+JOINT_OPTIONAL = ("velocity_max", "viscous_friction", "coulomb_friction")
+
+
 def read_text_file(path: Path, what: str) -> str:
     """A UTF-8 text file, with one-line errors for what is not one (binary, UTF-16, Latin-1, a BOM)."""
     try:
@@ -277,10 +281,10 @@ def _leg_model(rd: _Reader, key: str, value) -> LegModel:
                     if k in jt:
                         rd.fail(f"{f}.{k}", "the first joint's gamma, b, alpha and d are the leg's mount",
                                 "remove it here and set it in each [[legs]] entry's mount")
-            jt = rd.table(jt, f, common_req, ("velocity_max",))
+            jt = rd.table(jt, f, common_req, JOINT_OPTIONAL)
             g = b = a = d = None
         else:
-            jt = rd.table(jt, f, common_req + mdh, ("velocity_max",))
+            jt = rd.table(jt, f, common_req + mdh, JOINT_OPTIONAL)
             g, a = rd.angle(jt["gamma"], f"{f}.gamma"), rd.angle(jt["alpha"], f"{f}.alpha")
             b, d = rd.quantity(jt["b"], f"{f}.b", "length"), rd.quantity(jt["d"], f"{f}.d", "length")
         jname = rd.string(jt["name"], f"{f}.name")
@@ -299,7 +303,9 @@ def _leg_model(rd: _Reader, key: str, value) -> LegModel:
         joints.append(Joint(jname, g, b, a, d, rd.angle(jt["theta_offset"], f"{f}.theta_offset"), rd.quantity(jt["r"], f"{f}.r", "length"),
                             lower, upper, rd.quantity(jt["torque_max"], f"{f}.torque_max", "torque", positive=True),
                             rd.quantity(jt["motor_inertia"], f"{f}.motor_inertia", "inertia", nonnegative=True), stand, link,
-                            rd.quantity(jt["velocity_max"], f"{f}.velocity_max", "angular_velocity", positive=True) if "velocity_max" in jt else None))
+                            rd.quantity(jt["velocity_max"], f"{f}.velocity_max", "angular_velocity", positive=True) if "velocity_max" in jt else None,
+                            *(rd.quantity(jt[k], f"{f}.{k}", kind, nonnegative=True) if k in jt else None
+                              for k, kind in (("viscous_friction", "viscous_friction"), ("coulomb_friction", "torque")))))
     ct = rd.table(t["contact"], f"{field}.contact", ("gamma", "b", "alpha", "d", "theta", "r"))
     cf = f"{field}.contact"
     contact = MdhRow(rd.angle(ct["gamma"], f"{cf}.gamma"), rd.quantity(ct["b"], f"{cf}.b", "length"), rd.angle(ct["alpha"], f"{cf}.alpha"),

@@ -65,6 +65,11 @@ class Joint:
     stand: Angle
     link: Link
     velocity_max: Fraction | None = None   # rad/s, where the description gives one (URDF <limit velocity>)
+    # Joint friction tau_f = viscous_friction * qd + coulomb_friction * sign(qd) (N*m*s/rad, N*m), where the
+    # description gives it: then the model's regressor carries FV/FC columns (symbolic/regressor.py); the
+    # rigid-body kernels (inverse and forward dynamics, control) do not include it.
+    viscous_friction: Fraction | None = None
+    coulomb_friction: Fraction | None = None
 
 
 @dataclass(frozen=True)
@@ -80,6 +85,11 @@ class LegModel:
     contact: MdhRow
     ik_knee: int
     ik_hip: int = 1
+
+    @property
+    def has_friction(self) -> bool:
+        """Some joint gives viscous_friction or coulomb_friction: the regressor then models both for every joint."""
+        return any(j.viscous_friction is not None or j.coulomb_friction is not None for j in self.joints)
 
     @property
     def dof(self) -> int:

@@ -7,6 +7,7 @@ our own file. If CasADi's output ever changes shape, :func:`kernel_body` fails l
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 
@@ -16,7 +17,7 @@ _OP_CLASSES = {
     "add": ("OP_ADD", "OP_SUB"),
     "mul": ("OP_MUL", "OP_TWICE", "OP_SQ"),
     "div": ("OP_DIV", "OP_INV"),
-    "neg": ("OP_NEG", "OP_FABS"),   # sign changes: negation and absolute value
+    "neg": ("OP_NEG", "OP_FABS", "OP_SIGN"),   # sign changes: negation, absolute value, sign (Coulomb friction)
     "trig": ("OP_SIN", "OP_COS", "OP_TAN", "OP_ATAN2", "OP_ACOS", "OP_ASIN", "OP_ATAN"),
     "sqrt": ("OP_SQRT",),
 }
@@ -88,7 +89,7 @@ def kernel_body(f: ca.Function, real: str = "double") -> str:
     body = m.group(1)
     body = _ARG.sub(r"arg[\1][\2]", body)
     body = _RES.sub(r"res[\1][\2]=", body)
-    body = body.replace("casadi_real", "hx_real").replace("casadi_sq(", "hx_sq(").replace("casadi_fabs(", "fabs(")
+    body = body.replace("casadi_real", "hx_real").replace("casadi_sq(", "hx_sq(").replace("casadi_fabs(", "fabs(").replace("casadi_sign(", "hx_sign(")
     if "casadi_" in body or re.search(r"\bw\[|\biw\b", body):
         raise RuntimeError(f"{f.name()}: kernel uses a CasADi helper or workspace the printer does not map")
     if real == "float":
@@ -96,3 +97,13 @@ def kernel_body(f: ca.Function, real: str = "double") -> str:
     elif real != "double":
         raise ValueError(f"unknown precision {real!r} (double or float)")
     return body
+
+
+def c_literal(x: float, real: str = "double") -> str:
+    """Shortest round-trip decimal of a double, always with a '.' or exponent; 'f'-suffixed for float."""
+    x = float(x) + 0.0   # turns -0.0 into 0.0
+    if not math.isfinite(x):
+        raise ValueError(f"non-finite constant {x}")
+    s = repr(x)
+    s = s if any(ch in s for ch in ".en") else s + ".0"
+    return s + "f" if real == "float" else s

@@ -83,7 +83,7 @@ class _Converter:
                 return 1.0 / ca.sqrt(x)
             return x ** float(p)
         fn = {sp.sin: ca.sin, sp.cos: ca.cos, sp.atan2: ca.atan2, sp.tan: ca.tan, sp.acos: ca.acos,
-              sp.asin: ca.asin, sp.atan: ca.atan, sp.Abs: ca.fabs}.get(type(e))
+              sp.asin: ca.asin, sp.atan: ca.atan, sp.Abs: ca.fabs, sp.sign: ca.sign}.get(type(e))
         if fn is None:
             raise NotImplementedError(f"no CasADi counterpart for {type(e).__name__} in {e}")
         return fn(*kids)

@@ -10,6 +10,7 @@ from ..description.model import Robot
 from ..symbolic.functions import SymbolicFunction, leg_model_functions, robot_function
 from ..symbolic.ik import supports_analytic_ik
 from ..symbolic.regressor import base_regressor_function
+from ..symbolic.robot_regressor import robot_regressor_function
 from .bounds import free_input_exponent
 from .c_printer import is_polynomial, kernel_body, op_count
 from .casadi_bridge import to_casadi
@@ -98,6 +99,14 @@ def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, p
         kernels.append(_spec(rfn, f"hxk_{rfn.name}", None, precision))
         t2 = time.perf_counter()
         t_sym, t_emit = t_sym + t1 - t0, t_emit + t2 - t1
+    t0 = time.perf_counter()
+    progress(f"deriving the full-robot base regressor ({robot.num_legs} legs)")
+    rfn, robot_base = robot_regressor_function(robot)
+    t1 = time.perf_counter()
+    progress(f"emitting the full-robot base regressor ({len(robot_base.base)} base parameters)")
+    kernels.append(_spec(rfn, "hxk_robot_regressor", None, precision))
+    t_sym, t_emit = t_sym + t1 - t0, t_emit + time.perf_counter() - t1
     progress("rendering templates")
-    files = render_files(template_context(robot, kernels, unsupported, real=precision, base_parameters=bases))
+    files = render_files(template_context(robot, kernels, unsupported, real=precision, base_parameters=bases,
+                                          robot_base_parameters=robot_base))
     return GenerationResult(files, kernels, t_sym, t_emit)

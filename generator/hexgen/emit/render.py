@@ -17,7 +17,8 @@ from .. import __version__
 from ..description.errors import DescriptionError
 from ..description.model import Robot
 from ..description.units import Angle
-from .c_printer import OpCount
+from .c_printer import OpCount, c_literal
+from .regressor_context import regressor_context
 
 KERNEL_ORDER = ("fk", "jacobian", "jdot_qd", "mass_matrix", "kinetic_energy", "bias", "inverse_dynamics",
                 "inverse_dynamics_free", "forward_dynamics", "kinematics", "model", "ik")
@@ -67,16 +68,6 @@ class KernelSpec:
     joints_read: tuple[int, ...] = ()   # leg kernels: joints whose cos/sin the kernel reads
 
 
-def c_literal(x: float, real: str = "double") -> str:
-    """Shortest round-trip decimal of a double, always with a '.' or exponent; 'f'-suffixed for float."""
-    x = float(x) + 0.0   # turns -0.0 into 0.0
-    if not math.isfinite(x):
-        raise ValueError(f"non-finite constant {x}")
-    s = repr(x)
-    s = s if any(ch in s for ch in ".en") else s + ".0"
-    return s + "f" if real == "float" else s
-
-
 def _snap(x: float) -> float:
     """Exact zeros and ones for the facet normals on the axes (cos(pi/2) is 6e-17 in floating point)."""
     return float(round(x)) if abs(x - round(x)) < 1e-15 else x
@@ -106,7 +97,7 @@ def _mount_numeric(robot: Robot):
 
 # Identifiers the templates define whatever the description says: a leg or model name must not make one again.
 BUILT_IN_MACROS = {"HX_LEG_DOF"}
-ROBOT_KERNELS = ("hxk_robot_inverse_dynamics", "hxk_robot_inverse_dynamics_unloaded")
+ROBOT_KERNELS = ("hxk_robot_inverse_dynamics", "hxk_robot_inverse_dynamics_unloaded", "hxk_robot_regressor")
 
 
 def check_identifiers(robot: Robot) -> None:
@@ -128,7 +119,7 @@ def check_identifiers(robot: Robot) -> None:
 
 
 def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: list[tuple[str, str]],
-                     real: str = "double", base_parameters: dict | None = None) -> dict:
+                     real: str = "double", base_parameters: dict | None = None, robot_base_parameters=None) -> dict:
     source = Path(robot.source)
     mounts = _mount_numeric(robot)
     model_index = {m.name: i for i, m in enumerate(robot.leg_models)}
@@ -153,7 +144,7 @@ def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: li
                             c_literal(_snap(math.sin(2 * math.pi * i / k)), real)) for i in range(k)] + [(zero, zero)] * (8 - k)}
               for k in range(3, 9)]
     branches = ", ".join(f"{m.name}: {'+' if m.ik_knee > 0 else '-'}1" for m in robot.leg_models)
-    regressor = _regressor_context(robot, by_name, base_parameters or {}, real)
+    regressor = regressor_context(robot, by_name, base_parameters or {}, robot_base_parameters, real)
     return {
         **regressor,
         "versions": {"hexgen": __version__, "sympy": sympy.__version__, "casadi": casadi.__version__},
@@ -176,26 +167,6 @@ def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: li
         "real": real,
         "real_epsilon": {"double": "2.220446049250313e-16", "float": "1.1920929e-07f"}[real],
     }
-
-
-def _regressor_context(robot: Robot, by_name: dict, bases: dict, real: str) -> dict:
-    """hx_regressor.c's data: per model its base parameters (names, formulas, kernel), per leg the values."""
-    models, index = [], {}
-    for m in robot.leg_models:
-        base = bases.get(m.name)
-        if base is None:
-            continue
-        kernel = by_name[f"hxk_{m.name}_regressor"]
-        index[m.name] = len(models)
-        models.append({"name": m.name, "count": len(base.base), "names": [b.name for b in base.base],
-                       "formulas": base.formulas(), "kernel": kernel.c_name, "ops": kernel.ops.total, "base": base})
-    largest = max((m["count"] for m in models), default=1)
-    values = []
-    for leg in robot.legs:
-        v = models[index[leg.model.name]]["base"].values() if leg.model.name in index else []
-        values.append([c_literal(x, real) for x in v] + [c_literal(0.0, real)] * (largest - len(v)))
-    return {"regressor_models": models, "max_base": largest, "regressor_values": values,
-            "regressor_leg_models": [index.get(leg.model.name, 0) for leg in robot.legs]}
 
 
 IK_SEEDS = 8
@@ -289,6 +260,7 @@ def render_files(context: dict) -> dict[str, str]:
         "legs": [leg["name"] for leg in context["robot"]["legs"]], "real": context["real"],
         "kernels": {k.c_name: {"ops": k.ops.total} for k in context["kernels"]},
         "max_base_parameters": context["max_base"],
+        "robot_base_parameters": context["robot_regressor"]["count"] if context["robot_regressor"] else 0,
     }
     files[MANIFEST] = json.dumps(manifest, indent=2, sort_keys=True) + "\n"
     return files

@@ -33,7 +33,7 @@ import sympy as sp
 
 from ..description.model import LegModel
 from .mdh import constant_part, cos_sin, exact
-from .regressor import KINDS, StandardParameter, standard_parameters
+from .regressor import FRICTION_KINDS, KINDS, StandardParameter, standard_parameters
 
 _MATRIX = (("XX", 0, 0), ("XY", 0, 1), ("XZ", 0, 2), ("YY", 1, 1), ("YZ", 1, 2), ("ZZ", 2, 2))
 
@@ -62,13 +62,24 @@ class BaseParameters:
         return [float(b.expression.xreplace(sub)) for b in self.base]
 
     def formulas(self, digits: int = 6) -> list[str]:
-        """'ZZ2R = ZZ2 + 0.0144*M3 + ...' per base parameter (coefficients rounded for reading)."""
+        """'ZZ2R = ZZ2 + 0.0144*M3 + ...' per base parameter (coefficients rounded for reading; those a
+        non-right mount angle leaves at 1 +- 1e-16 read as 1, and its 1e-17 leftovers are dropped)."""
         out = []
         for b in self.base:
             terms = sp.Add.make_args(sp.expand(b.expression))
-            text = " + ".join(sp.sstr(sp.N(t, digits)) for t in sorted(terms, key=_order(self.symbols)))
-            out.append(f"{b.name} = {text.replace('+ -', '- ')}")
+            text = " + ".join(sp.sstr(t) for t in sorted(filter(None, map(_readable, terms)), key=_order(self.symbols)))
+            out.append(f"{b.name} = {text.replace('+ -', '- ') or '0'}")
         return out
+
+
+def _readable(term, digits: int = 6):
+    coeff, rest = term.as_coeff_Mul()
+    c = float(coeff)
+    if abs(c) < 1e-12:
+        return None
+    if abs(c - round(c)) < 1e-12:
+        return sp.Integer(round(c)) * rest
+    return sp.Float(c, digits) * rest
 
 
 def _order(symbols):
@@ -76,10 +87,11 @@ def _order(symbols):
     return lambda term: min((rank[s] for s in term.free_symbols), default=-1)
 
 
-def _symmetric_body_in_parent(joint, yy, mz, m):
-    """(inertia about O_{j-1}, first moment, mass) in frame j-1 of the body diag(yy, yy, 0) / (0, 0, mz) / m at O_j."""
-    R, p = constant_part(joint.gamma, joint.b, joint.alpha, joint.d)
-    p = p + R * sp.Matrix([0, 0, exact(joint.r)])
+def symmetric_body_in_parent(const, r, yy, mz, m):
+    """(inertia about O_{j-1}, first moment, mass) in frame j-1 of the body diag(yy, yy, 0) / (0, 0, mz) / m at
+    O_j; const = (R, p) the constant part of row j, r its offset along z_j."""
+    R, p = const
+    p = p + R * sp.Matrix([0, 0, exact(r)])
     J = R * sp.diag(yy, yy, 0) * R.T
     ms = R * sp.Matrix([0, 0, mz])
     J = J + 2 * (p.T * ms)[0] * sp.eye(3) - (p * ms.T + ms * p.T) + m * ((p.T * p)[0] * sp.eye(3) - p * p.T)
@@ -96,21 +108,35 @@ def _perpendicular_to_previous(joint) -> bool:
     return c == 0 and abs(s) == 1
 
 
+def link_parameter_table(model: LegModel, symbols) -> list[dict]:
+    """Per link, kind -> its parameter expression, after rule 1 from the last link down to link 2."""
+    n = model.dof
+    P = [{k: symbols[len(KINDS) * j + i] for i, k in enumerate(KINDS)} for j in range(n)]
+    for j in range(n - 1, 0, -1):   # rule 1
+        jt = model.joints[j]
+        P[j], P[j - 1] = symmetric_body_moved(P[j], P[j - 1], constant_part(jt.gamma, jt.b, jt.alpha, jt.d), jt.r)
+    return P
+
+
+def symmetric_body_moved(child: dict, parent: dict, const, r) -> tuple[dict, dict]:
+    """Rule 1 for one joint: new (child, parent) tables with YY, MZ, M of ``child`` moved to ``parent``."""
+    yy, mz, m = child["YY"], child["MZ"], child["M"]
+    J, ms, mass = symmetric_body_in_parent(const, r, yy, mz, m)
+    child = {**child, "XX": child["XX"] - yy, "YY": sp.Integer(0), "MZ": sp.Integer(0), "M": sp.Integer(0)}
+    parent = dict(parent)
+    for kind, row, col in _MATRIX:
+        parent[kind] = parent[kind] + J[row, col]
+    for i, kind in enumerate(("MX", "MY", "MZ")):
+        parent[kind] = parent[kind] + ms[i]
+    parent["M"] = parent["M"] + mass
+    return child, parent
+
+
 def base_parameters(model: LegModel) -> BaseParameters:
     std = standard_parameters(model)
     symbols = tuple(sp.Symbol(p.name, real=True) for p in std)
     n = model.dof
-    P = [{k: symbols[len(KINDS) * j + i] for i, k in enumerate(KINDS)} for j in range(n)]
-    for j in range(n - 1, 0, -1):   # rule 1
-        yy, mz, m = P[j]["YY"], P[j]["MZ"], P[j]["M"]
-        J, ms, mass = _symmetric_body_in_parent(model.joints[j], yy, mz, m)
-        P[j]["XX"] = P[j]["XX"] - yy
-        P[j]["YY"] = P[j]["MZ"] = P[j]["M"] = sp.Integer(0)
-        for kind, r, c in _MATRIX:
-            P[j - 1][kind] = P[j - 1][kind] + J[r, c]
-        for i, kind in enumerate(("MX", "MY", "MZ")):
-            P[j - 1][kind] = P[j - 1][kind] + ms[i]
-        P[j - 1]["M"] = P[j - 1]["M"] + mass
+    P = link_parameter_table(model, symbols)
     keep = {0: (("ZZ", P[0]["ZZ"] + P[0]["IA"]), ("MX", P[0]["MX"]), ("MY", P[0]["MY"]))}   # rule 2
     parallel = True   # joints 1..j all parallel so far
     for j in range(1, n):
@@ -129,4 +155,10 @@ def base_parameters(model: LegModel) -> BaseParameters:
             expr = sp.expand(expr)
             grouped = expr != symbols[column]
             base.append(BaseParameter(f"{kind}{j + 1}{'R' if grouped else ''}", expr, column))
-    return BaseParameters(tuple(std), symbols, tuple(base))
+    return BaseParameters(tuple(std), symbols, tuple(base + friction_base(std, symbols)))
+
+
+def friction_base(std, symbols, offset: int = 0) -> list[BaseParameter]:
+    """Joint friction is never grouped: each FV_j, FC_j is its own base parameter (names as in std,
+    with ``offset`` the index of std[0] among all the standard parameters)."""
+    return [BaseParameter(p.name, symbols[offset + i], offset + i) for i, p in enumerate(std) if p.kind in FRICTION_KINDS]
