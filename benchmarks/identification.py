@@ -4,6 +4,8 @@ perturbed as far as CAD data are off, the planned excitation logged on a MuJoCo 
 
     .venv/bin/python benchmarks/identification.py                        # the hexapod: results_identification.json
     .venv/bin/python benchmarks/identification.py build/robots/a1.toml   # an imported robot (make import-examples)
+    .venv/bin/python benchmarks/identification.py --friction             # the hexapod with joint friction
+                                                   # (FV 0.003 N*m*s/rad, FC 0.004 N*m on every joint)
 (~2 min each; the plot goes to docs/identification/<robot>_base_parameters.png)
 """
 
@@ -106,8 +108,20 @@ def plot(res: dict, folder: Path) -> None:
     fig.savefig(folder / ("base_parameters.png" if res["robot"] == "hexapod_paper" else f"{res['robot']}_base_parameters.png"), dpi=110)
 
 
+def friction_truth() -> Path:
+    """The paper's hexapod with FV = 0.003 N*m*s/rad and FC = 0.004 N*m on every joint, as build/hexapod_paper_friction.toml."""
+    import re
+    text = re.sub(r'^(motor_inertia = .*)$', r'\1\nviscous_friction = "0.003 N*m*s/rad"\ncoulomb_friction = "0.004 N*m"',
+                  PAPER.read_text(), flags=re.M).replace('name = "hexapod_paper"', 'name = "hexapod_paper_friction"', 1)
+    path = ROOT / "build" / "hexapod_paper_friction.toml"
+    path.parent.mkdir(exist_ok=True)
+    path.write_text(text)
+    return path
+
+
 if __name__ == "__main__":
-    config = Path(sys.argv[1]).resolve() if len(sys.argv) > 1 else PAPER
+    args = [a for a in sys.argv[1:] if a != "--friction"]
+    config = friction_truth() if "--friction" in sys.argv else Path(args[0]).resolve() if args else PAPER
     res = main_figures(config)
     name = "results_identification.json" if config == PAPER else f"results_identification_{res['robot']}.json"
     (ROOT / "benchmarks" / name).write_text(json.dumps(res, indent=1) + "\n")

@@ -66,6 +66,8 @@ CASES = [
     ('name = "coxa"', 'name = "coxa"\ngamma = "0 deg"', r"joints\[0\]\.gamma", r"mount"),
     ('format = 1', 'format = 2', r"format", r"format = 1"),
     ('ik_knee = 1', 'ik_knee = 2', r"ik_knee", r"-1"),
+    ('name = "coxa"', 'name = "coxa"\nviscous_friction = "0.01 N*m"', r"joints\[0\]\.viscous_friction", r"N\*m\*s/rad"),
+    ('name = "coxa"', 'name = "coxa"\ncoulomb_friction = "-0.01 N*m"', r"joints\[0\]\.coulomb_friction", r"zero or more"),
 ]
 
 

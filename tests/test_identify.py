@@ -224,3 +224,45 @@ def test_a_layout_the_rewriter_cannot_fill_is_refused_before_writing(bench, tmp_
     assert main(["identify", str(inline), str(folder / "bench.npz"), "-o", str(target), "-q"]) == 2
     err = capsys.readouterr().err
     assert "'leg_models'" in err and "could not be written" in err and "fix:" in err and not target.exists()
+
+
+def _with_friction(text: str, viscous: str, coulomb: str) -> str:
+    """The paper's description with joint friction on every joint (after each motor_inertia line)."""
+    import re
+    return re.sub(r'^(motor_inertia = .*)$', rf'\1\nviscous_friction = "{viscous}"\ncoulomb_friction = "{coulomb}"',
+                  text, flags=re.M)
+
+
+def test_identification_with_joint_friction(bench, tmp_path):
+    """Truth with viscous and Coulomb friction (MuJoCo's damping and frictionloss on the bench), prior
+    50 % off on them: FV and FC within 2 % of the values the test chose, the rigid-body base parameters
+    as without friction."""
+    _, _, folder = bench
+    truth_file = tmp_path / "truth.toml"
+    truth_file.write_text(_with_friction(PAPER.read_text(), "0.003 N*m*s/rad", "0.004 N*m"))
+    truth = load_robot(truth_file)
+    assert truth.leg_models[0].has_friction
+    (tmp_path / "prior.toml").write_text(perturbed_description(truth_file.read_text(), truth, 42))
+    prior = load_robot(tmp_path / "prior.toml")
+    fv_prior = [float(jt.viscous_friction) for jt in prior.leg_models[0].joints]
+    assert max(abs(v / 0.003 - 1) for v in fv_prior) > 0.1     # the prior really is off
+    z = np.load(folder / "exc.npz")
+    trajs = [Excitation(float(z["period"]), z["centre"][j], z["a"][j], z["b"][j]) for j in range(truth.num_legs)]
+    _, prior_lib = build_model(prior, tmp_path / "prior_lib")
+    log = bench_log(truth, lambda j, q, qd, qdd, g: prior_lib.leg_inverse_dynamics(j, q, qd, qdd, g, np.zeros(3)),
+                    trajs, duration=20.0)
+    np.savez(tmp_path / "bench.npz", **log)
+    out = tmp_path / "identified.toml"
+    assert main(["identify", str(tmp_path / "prior.toml"), str(tmp_path / "bench.npz"), "-o", str(out), "-q"]) == 0
+    identified = load_robot(out)
+    for jt in identified.leg_models[0].joints:
+        assert abs(float(jt.viscous_friction) / 0.003 - 1) <= 0.02, (jt.name, float(jt.viscous_friction))
+        assert abs(float(jt.coulomb_friction) / 0.004 - 1) <= 0.02, (jt.name, float(jt.coulomb_friction))
+    from hexgen.symbolic.base_parameters import base_parameters
+    base = base_parameters(truth.leg_models[0])
+    inertial = [k for k, b in enumerate(base.base) if not b.name.startswith(("FV", "FC"))]
+    cols = [base.base[k].column for k in inertial]
+    want, got = (numeric_base_values(leg, cols) for leg in (truth.legs[0], identified.legs[0]))
+    for name in ("ZZ1R", "XX2R", "ZZ2R", "MX2R", "XX3R", "ZZ3", "MX3", "IA3"):
+        k = [base.base[i].name for i in inertial].index(name)
+        assert abs(got[k] - want[k]) <= 0.02 * abs(want[k]), (name, got[k], want[k])

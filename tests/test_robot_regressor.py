@@ -142,3 +142,42 @@ def test_robot_regressor_bad_input_gives_a_status_and_zeros(paper):
     assert code == 1 and np.all(Y == 0)
     assert lib._lib.hx_robot_base_parameter_name(-1) is None
     assert lib._lib.hx_robot_base_parameter_name(lib.robot_base_parameter_count) is None
+
+
+def test_joint_friction_columns_in_both_regressors(tmp_path):
+    """A description with joint friction: FV_j, FC_j are base parameters of the leg and of the robot, and
+    Y pi equals the generated rigid-body ID plus FV qd + FC sign(qd), written out here (0 at rest)."""
+    import re
+    from hexgen.build.model import build_model
+    from hexgen.description import load_robot
+    from conftest import PAPER
+    path = tmp_path / "friction.toml"
+    fv, fc = [0.003, 0.002, 0.001], [0.004, 0.005, 0.006]
+    values = iter(zip(fv, fc))
+
+    def with_friction(line):   # the paper file has one leg model: its three joints, in order
+        v, c = next(values)
+        return f'{line.group(1)}\nviscous_friction = "{v} N*m*s/rad"\ncoulomb_friction = "{c} N*m"'
+    path.write_text(re.sub(r'^(motor_inertia = .*)$', with_friction, PAPER.read_text(), flags=re.M))
+    robot = load_robot(path)
+    _, lib = build_model(robot, tmp_path / "lib")
+    names = lib.leg_base_parameter_names(0)
+    assert names[-6:] == ["FV1", "FV2", "FV3", "FC1", "FC2", "FC3"]
+    np.testing.assert_array_equal(lib.leg_base_parameters(0)[-6:], fv + fc)
+    rng = np.random.default_rng(4)
+    N, n = lib.num_joints, robot.leg_dof
+    for k in range(10):
+        x = list(_state(rng, N))
+        x[1][::4] = 0.0   # some joints at rest: no Coulomb torque
+        friction = np.tile(fv, robot.num_legs) * x[1] + np.tile(fc, robot.num_legs) * np.sign(x[1])
+        tau, W = lib._checked("hx_robot_inverse_dynamics_unloaded", *x)
+        y = np.concatenate([tau + friction, W])
+        assert np.abs(lib.robot_regressor(*x) @ lib.robot_base_parameters() - y).max() <= 1e-12 * np.abs(y).max()
+        for j in range(robot.num_legs):
+            s = slice(j * n, (j + 1) * n)
+            want = lib.leg_inverse_dynamics(j, x[0][s], x[1][s], x[2][s], x[3], np.zeros(3)) + friction[s]
+            got = lib.leg_regressor(j, x[0][s], x[1][s], x[2][s], x[3]) @ lib.leg_base_parameters(j)
+            assert np.abs(got - want).max() <= 1e-12 * max(1.0, np.abs(want).max())
+    assert lib.robot_base_parameter_count == 10 + 8 * N + 2 * N
+    check = check_robot_base_parameters(robot, robot_base_parameters(robot), samples=10)
+    assert check.rank == lib.robot_base_parameter_count and check.combination_error < 1e-9, check

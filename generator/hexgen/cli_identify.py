@@ -130,12 +130,12 @@ def _identify(robot, lib, log, args, say) -> int:
         base = base_parameters(model)
         P = np.array(base.coefficients())
         x_prior = np.array([float(p.value) for p in base.standard])
-        x, status = consistent_fit(fit.W, fit.y, P, x_prior)
+        x, status = consistent_fit(fit.W, fit.y, P, x_prior, model.dof)
         if x is None:
             raise LogError(args.log, "fit", f"no physically consistent parameters for leg model {model.name} ({status})",
                            "check the log's torque signs and units against the description")
         pi_c = P @ x
-        identified[model.name] = link_values(x)
+        identified[model.name] = link_values(x, model.dof)
         report.append((model, fit, pi_c, {"prior": prediction_error(fit, fit.prior), "least squares": prediction_error(fit, fit.ols),
                                           "consistent": prediction_error(fit, pi_c)}))
     digest = hashlib.sha256(Path(args.log).read_bytes()).hexdigest()[:16]

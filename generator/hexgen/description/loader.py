@@ -305,7 +305,7 @@ def _leg_model(rd: _Reader, key: str, value) -> LegModel:
                             rd.quantity(jt["motor_inertia"], f"{f}.motor_inertia", "inertia", nonnegative=True), stand, link,
                             rd.quantity(jt["velocity_max"], f"{f}.velocity_max", "angular_velocity", positive=True) if "velocity_max" in jt else None,
                             *(rd.quantity(jt[k], f"{f}.{k}", kind, nonnegative=True) if k in jt else None
-                              for k, kind in (("viscous_friction", "viscous_friction"), ("coulomb_friction", "torque")))))
+                              for k, kind in (("viscous_friction", "viscous friction"), ("coulomb_friction", "torque")))))
     ct = rd.table(t["contact"], f"{field}.contact", ("gamma", "b", "alpha", "d", "theta", "r"))
     cf = f"{field}.contact"
     contact = MdhRow(rd.angle(ct["gamma"], f"{cf}.gamma"), rd.quantity(ct["b"], f"{cf}.b", "length"), rd.angle(ct["alpha"], f"{cf}.alpha"),

@@ -25,8 +25,8 @@ UNITS: dict[str, tuple[str, Fraction]] = {
     "deg": ("angle", Fraction(1)),  # angles are kept in degrees (exact); see Angle
     "rad": ("angle", Fraction(1)),
     "N*m": ("torque", Fraction(1)),
-    "N*m*s/rad": ("viscous_friction", Fraction(1)),
-    "N*m*s": ("viscous_friction", Fraction(1)),
+    "N*m*s/rad": ("viscous friction", Fraction(1)),
+    "N*m*s": ("viscous friction", Fraction(1)),
     "N": ("force", Fraction(1)),
     "m/s^2": ("acceleration", Fraction(1)),
     "rad/s": ("angular_velocity", Fraction(1)),
@@ -76,7 +76,7 @@ RANGES: dict[str, Fraction] = {
     "length": Fraction(1000), "mass": Fraction(10 ** 5), "inertia": Fraction(10 ** 5), "angle": Fraction(36000),
     "torque": Fraction(10 ** 6), "force": Fraction(10 ** 7), "acceleration": Fraction(10 ** 4),
     "angular_velocity": Fraction(10 ** 4), "time": Fraction(10 ** 5), "frequency": Fraction(10 ** 6),
-    "viscous_friction": Fraction(10 ** 6),
+    "viscous friction": Fraction(10 ** 6),
 }
 
 
@@ -197,4 +197,4 @@ def example_unit(dimension: str) -> str:
 def _example(dimension: str) -> str:
     return {"length": "m", "mass": "kg", "inertia": "kg*m^2", "angle": "deg", "torque": "N*m",
             "force": "N", "acceleration": "m/s^2", "angular_velocity": "rad/s", "time": "s", "frequency": "Hz",
-            "viscous_friction": "N*m*s/rad"}.get(dimension, "1")
+            "viscous friction": "N*m*s/rad"}.get(dimension, "1")

@@ -18,7 +18,23 @@ G_LEVEL = np.array([0.0, 0.0, -9.81])
 
 
 def _bench_model(robot, timestep: float):
-    """(MjModel with one motor per leg joint in description order, qpos and dof addresses of those joints)."""
+    """(MjModel with one motor per leg joint in description order, qpos and dof addresses of those joints).
+
+    Joint friction, where the description gives it, is the truth's too: MuJoCo's damping (viscous, FV) and
+    frictionloss (dry friction, a constraint bounded by FC) on every leg joint."""
+    model, qadr, dadr = _rigid_bench_model(robot, timestep)
+    friction = [leg.model.has_friction for leg in robot.legs]
+    if any(friction):
+        joints = [jt for leg in robot.legs for jt in leg.model.joints]
+        model.dof_damping[dadr] = [float(jt.viscous_friction or 0) for jt in joints]
+        model.dof_frictionloss[dadr] = [float(jt.coulomb_friction or 0) for jt in joints]
+        # MuJoCo's dry friction is a soft constraint: with its default time constant (20 ms) it acts like a
+        # stiff damper for a while after each reversal; 4 steps is the sharpest its solver takes
+        model.dof_solref[dadr] = [4 * timestep, 1.0]
+    return model, qadr, dadr
+
+
+def _rigid_bench_model(robot, timestep: float):
     import mujoco
     if robot.urdf is None:
         model = mujoco.MjModel.from_xml_string(robot_to_mjcf(robot, fixed_base=True, contacts=False, timestep=timestep))
@@ -37,9 +53,11 @@ def _bench_model(robot, timestep: float):
         spec.add_actuator(name=f"motor_{name}", target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
     spec.option.timestep = timestep
     model = spec.compile()
-    # no contacts and no joint-limit forces (the planned motion stays inside the limits): every torque on a
-    # joint is its motor's, which the log records
-    model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT | mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
+    # no contacts and, without friction (a constraint in MuJoCo), no joint-limit forces either; the planned
+    # motion stays inside the limits: every other torque on a joint is its motor's, which the log records
+    model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
+    if not any(leg.model.has_friction for leg in robot.legs):
+        model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
     ids = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name) for name in names]
     return model, np.array([model.jnt_qposadr[i] for i in ids]), np.array([model.jnt_dofadr[i] for i in ids])
 
@@ -82,10 +100,10 @@ def bench_log(true_robot, prior_inverse_dynamics, trajectories, duration: float,
 
 
 def perturbed_description(text: str, robot, seed: int = 0, mass: float = 0.2, com: float = 0.01,
-                          inertia: float = 0.3, motor: float = 0.5) -> str:
+                          inertia: float = 0.3, motor: float = 0.5, friction: float = 0.5) -> str:
     """The description text with every link's mass x(1 +- mass), centre of mass +- com (m), inertia
-    x(1 +- inertia) (one factor per link, so it stays a rigid body) and rotor inertia x(1 +- motor),
-    uniformly at random: a prior as far off as CAD data, for the proofs."""
+    x(1 +- inertia) (one factor per link, so it stays a rigid body), rotor inertia x(1 +- motor) and joint
+    friction, where described, x(1 +- friction), uniformly at random: a prior as far off as CAD data."""
     from .write import updated_text
     rng = np.random.default_rng(seed)
     values = {m.name: [{"mass": float(jt.link.mass) * (1 + rng.uniform(-mass, mass)),
@@ -93,6 +111,12 @@ def perturbed_description(text: str, robot, seed: int = 0, mass: float = 0.2, co
                         "inertia": np.array([[float(x) for x in r] for r in jt.link.inertia]) * (1 + rng.uniform(-inertia, inertia)),
                         "motor_inertia": float(jt.motor_inertia) * (1 + rng.uniform(-motor, motor))} for jt in m.joints]
               for m in robot.leg_models}
+    for m in robot.leg_models:   # drawn after the rest, so that a description without friction keeps its prior
+        if m.has_friction:
+            for v, jt in zip(values[m.name], m.joints):
+                v.update(viscous_friction=float(jt.viscous_friction or 0) * (1 + rng.uniform(-friction, friction)),
+                         coulomb_friction=float(jt.coulomb_friction or 0) * (1 + rng.uniform(-friction, friction)))
     return updated_text(text, values, [f"perturbed copy of {robot.name} (seed {seed}): masses +-{100 * mass:g} %, "
                                        f"centres of mass +-{100 * com:g} cm, inertias +-{100 * inertia:g} %, "
-                                       f"rotor inertias +-{100 * motor:g} %"])
+                                       f"rotor inertias +-{100 * motor:g} %"
+                                       + (f", joint friction +-{100 * friction:g} %" if any(m.has_friction for m in robot.leg_models) else "")])

@@ -8,6 +8,13 @@ differentiated twice by central differences; the torques get the same filter so 
 tau = Y_b pi_b see the same delay (none). The first and last 5 % (the filter's edges) are dropped. Rows
 of every leg of a model are stacked (legs of one model share its parameters). The last ``holdout`` share
 of the log in time is kept out of the fit and predicted.
+
+Coulomb friction (FC columns, sign(qd)) is not linear in the state, so filtering the torque is not the
+same as evaluating sign() at the filtered rate: near each reversal the filtered torque turns smoothly while
+sign(filtered qd) jumps. Its columns are therefore filtered in parallel with the torque (Gautier's
+parallel filtering): sign(qd) from angles low-passed at SIGN_CUTOFF_FACTOR times the cut-off, then the
+same zero-phase filter. Measured on the hexapod bench with MuJoCo's friction as the truth: FC was 15-20 %
+low and FV 25 % high with sign(filtered qd).
 """
 
 from __future__ import annotations
@@ -21,6 +28,8 @@ EDGE = 0.05              # share of the log dropped at each end (filter transien
 CUTOFF_SHARE = 1 / 200   # cut-off = rate * this
 DECIMATE_TO = 4.0        # samples kept per cut-off period / 2: rows beyond that add no information
 UNOBSERVED = 1e-9        # a column below this share of the largest is not excited by the experiment at all
+SIGN_CUTOFF_FACTOR = 10  # sign(qd) of the Coulomb columns from angles filtered this many times higher
+REVERSAL_SHARE = 0.05    # with friction: a joint's rows slower than this share of its top speed are not fitted
 
 
 @dataclass(frozen=True)
@@ -40,32 +49,48 @@ class Fit:
 
 
 def filtered_states(log, cutoff_hz: float | None = None):
-    """(t, q, qd, qdd, tau, cutoff) after zero-phase filtering and differentiation, edges dropped."""
+    """(t, q, qd, qdd, tau, cutoff, coulomb) after zero-phase filtering and differentiation, edges dropped;
+    coulomb: sign(qd) filtered like the torque (module doc)."""
     rate = log.rate
     fc = cutoff_hz or rate * CUTOFF_SHARE
     sos = scipy.signal.butter(4, fc, fs=rate, output="sos")
     q = scipy.signal.sosfiltfilt(sos, log.q, axis=0)
     tau = scipy.signal.sosfiltfilt(sos, log.tau, axis=0)
+    fast = scipy.signal.butter(4, min(SIGN_CUTOFF_FACTOR * fc, 0.4 * rate), fs=rate, output="sos")
+    qd_fast = np.gradient(scipy.signal.sosfiltfilt(fast, log.q, axis=0), log.t, axis=0)
+    coulomb = scipy.signal.sosfiltfilt(sos, np.sign(qd_fast), axis=0)
     qd = np.gradient(q, log.t, axis=0)
     qdd = np.gradient(qd, log.t, axis=0)
     T = len(log.t)
     keep = slice(int(EDGE * T), T - int(EDGE * T))
     step = max(1, int(rate / (DECIMATE_TO * 2 * fc)))
     idx = np.arange(T)[keep][::step]
-    return log.t[idx], q[idx], qd[idx], qdd[idx], tau[idx], fc
+    return log.t[idx], q[idx], qd[idx], qdd[idx], tau[idx], fc, coulomb[idx]
 
 
 def fit_model(lib, legs, names, prior, states, n, g, holdout: float = 0.25) -> Fit:
     """Weighted least squares for one leg model. legs: indices of the legs of that model."""
-    t, q, qd, qdd, tau, fc = states
+    t, q, qd, qdd, tau, fc, coulomb = states
     split = t[0] + (1 - holdout) * (t[-1] - t[0])
-    fit_rows, fit_y, test_rows, test_y = [], [], [], []
+    fit_rows, fit_y, test_rows, test_y, fit_joint = [], [], [], [], []
+    fc_columns = [names.index(f"FC{i + 1}") if f"FC{i + 1}" in names else None for i in range(n)]
+    slow = REVERSAL_SHARE * np.abs(qd).max(axis=0)
     for j in legs:
         s = slice(n * j, n * j + n)
         for k in range(len(t)):
             Y = lib.leg_regressor(j, q[k, s], qd[k, s], qdd[k, s], g)
-            (fit_rows if t[k] < split else test_rows).append(Y)
-            (fit_y if t[k] < split else test_y).append(tau[k, s])
+            keep = np.ones(n, bool)
+            for i, col in enumerate(fc_columns):   # parallel-filtered Coulomb columns (module doc)
+                if col is not None:
+                    Y[i, col] = coulomb[k, s][i]
+                    keep[i] = abs(qd[k, s][i]) >= slow[s][i]
+            if t[k] < split:
+                fit_rows.append(Y[keep])
+                fit_y.append(tau[k, s][keep])
+                fit_joint.append(np.arange(n)[keep])
+            else:
+                test_rows.append(Y)
+                test_y.append(tau[k, s])
     W, y = np.vstack(fit_rows), np.concatenate(fit_y)
     Wt, yt = np.vstack(test_rows), np.concatenate(test_y)
     observed = excitable(lib, legs[0], n, g)
@@ -78,9 +103,9 @@ def fit_model(lib, legs, names, prior, states, n, g, holdout: float = 0.25) -> F
     pi = prior.copy()
     rhs = y - W[:, ~observed] @ prior[~observed]
     sol = np.linalg.lstsq(W[:, observed], rhs, rcond=None)[0]
-    resid = (rhs - W[:, observed] @ sol).reshape(-1, n)
-    sigma = np.maximum(resid.std(axis=0), 1e-9 * max(np.abs(y).max(), 1e-12))
-    w = np.tile(1.0 / sigma, len(y) // n)
+    resid, joint = rhs - W[:, observed] @ sol, np.concatenate(fit_joint)
+    sigma = np.maximum([resid[joint == i].std() for i in range(n)], 1e-9 * max(np.abs(y).max(), 1e-12))
+    w = 1.0 / sigma[joint]
     Ww, rw = W[:, observed] * w[:, None], rhs * w
     sol = np.linalg.lstsq(Ww, rw, rcond=None)[0]
     pi[observed] = sol

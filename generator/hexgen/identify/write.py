@@ -15,11 +15,13 @@ from ..symbolic.regressor import KINDS
 _HEADER = re.compile(r"^\s*\[\[?\s*([^\]]+?)\s*\]\]?\s*(#.*)?$")
 
 
-def link_values(x: np.ndarray) -> list[dict]:
-    """Per link: mass (kg), com (m, link frame), inertia about the com (kg*m^2), motor inertia, from standard parameters."""
+def link_values(x: np.ndarray, n_links: int) -> list[dict]:
+    """Per link: mass (kg), com (m, link frame), inertia about the com (kg*m^2), motor inertia, and joint
+    friction where x has it (its 2 n entries after the links'), from standard parameters."""
     out = []
     k = len(KINDS)
-    for j in range(len(x) // k):
+    friction = len(x) > k * n_links
+    for j in range(n_links):
         p = dict(zip(KINDS, x[k * j:k * j + k]))
         m = max(float(p["M"]), 0.0)
         h = np.array([p["MX"], p["MY"], p["MZ"]])
@@ -27,6 +29,9 @@ def link_values(x: np.ndarray) -> list[dict]:
         I_O = np.array([[p["XX"], p["XY"], p["XZ"]], [p["XY"], p["YY"], p["YZ"]], [p["XZ"], p["YZ"], p["ZZ"]]])
         I_c = I_O - m * (c @ c * np.eye(3) - np.outer(c, c))
         out.append({"mass": m, "com": c, "inertia": I_c, "motor_inertia": max(float(p["IA"]), 0.0)})
+        if friction:
+            out[-1].update(viscous_friction=max(float(x[k * n_links + j]), 0.0),
+                           coulomb_friction=max(float(x[k * n_links + n_links + j]), 0.0))
     return out
 
 
@@ -66,7 +71,11 @@ def updated_text(text: str, identified: dict[str, list[dict]], comment: list[str
         if model in identified and len(parts) == 3:          # [[leg_models.M.joints]]
             joint_of[model] = joint_of.get(model, -1) + 1
             v = identified[model][joint_of[model]]
-            out += _replace_keys(lines, i + 1, nxt, {"motor_inertia": f'"{num(v["motor_inertia"])} kg*m^2"'})
+            keys = {"motor_inertia": f'"{num(v["motor_inertia"])} kg*m^2"'}
+            if "viscous_friction" in v:
+                keys.update(viscous_friction=f'"{num(v["viscous_friction"])} N*m*s/rad"',
+                            coulomb_friction=f'"{num(v["coulomb_friction"])} N*m"')
+            out += _replace_keys(lines, i + 1, nxt, keys)
         elif model in identified and parts[3:] == ["link"]:   # [leg_models.M.joints.link]
             v = identified[model][joint_of[model]]
             I = v["inertia"]
@@ -88,5 +97,8 @@ def check_round_trip(new_text: str, path, identified: dict[str, list[dict]]) -> 
             got = [float(joint.link.mass), float(joint.motor_inertia), *map(float, joint.link.com),
                    *(float(x) for row in joint.link.inertia for x in row)]
             want = [v["mass"], v["motor_inertia"], *v["com"], *v["inertia"].reshape(-1)]
+            if "viscous_friction" in v:
+                got += [float(joint.viscous_friction), float(joint.coulomb_friction)]
+                want += [v["viscous_friction"], v["coulomb_friction"]]
             if not np.allclose(got, want, rtol=1e-9, atol=1e-15):
                 raise ValueError(f"leg model {model.name}, joint {joint.name}: the written values do not read back")
