@@ -34,6 +34,10 @@
 
 extern "C" {
 #include "hexgen.h"
+// Pinocchio + CppADCodeGen's generated C (pinocchio_cg_gen.cpp), plain and with hexgen's sincos (pcg_sc_)
+#define PCG(name) void pcg_##name(const double *x, double *y); void pcg_sc_##name(const double *x, double *y);
+PCG(leg_rnea) PCG(leg_crba_world) PCG(leg_crba_local) PCG(leg_aba_world) PCG(leg_aba_local) PCG(robot_rnea)
+#undef PCG
 }
 
 namespace {
@@ -238,6 +242,49 @@ int main(int argc, char **argv) {
                                  double m = maxdiff(drob.tau.data(), robots[i].wrench, 6);
                                  for (int k = 0; k < kJ; ++k) m = std::max(m, std::fabs(drob.tau[6 + perm[k]] - robots[i].tau[k]));
                                  return m; }));
+
+  // ---- Pinocchio's generated code (CppADCodeGen): inputs laid out before timing, as a user would hold them ----
+  std::vector<double> xid(nleg * 3 * kDof), xfd(nleg * 3 * kDof);
+  for (int i = 0; i < nleg; ++i)
+    for (int k = 0; k < kDof; ++k) {
+      double *a = &xid[i * 3 * kDof], *b = &xfd[i * 3 * kDof];
+      a[k] = b[k] = legs[i].q[k];
+      a[kDof + k] = b[kDof + k] = legs[i].qd[k];
+      a[2 * kDof + k] = legs[i].qdd[k];
+      b[2 * kDof + k] = legs[i].tau[k];
+    }
+  const int rx = (int)(prob.nq + 2 * prob.nv);
+  std::vector<double> xr(nrob * rx);
+  for (int i = 0; i < nrob; ++i) {
+    fill(robots[i]);
+    std::copy(q.data(), q.data() + prob.nq, &xr[i * rx]);
+    std::copy(v.data(), v.data() + prob.nv, &xr[i * rx + prob.nq]);
+    std::copy(a.data(), a.data() + prob.nv, &xr[i * rx + prob.nq + prob.nv]);
+  }
+  using Kernel = void (*)(const double *, double *);
+  auto m_error = [&](int i) { return maxdiff(buf, legs[i].M, kDof * kDof); };
+  struct Variant { const char *name; Kernel id, m, fd, robot; };
+  const Variant variants[] = {
+      {"pinocchio_cg", pcg_leg_rnea, pcg_leg_crba_world, pcg_leg_aba_world, pcg_robot_rnea},
+      {"pinocchio_cg_local", nullptr, pcg_leg_crba_local, pcg_leg_aba_local, nullptr},
+      {"pinocchio_cg_sincos", pcg_sc_leg_rnea, pcg_sc_leg_crba_world, pcg_sc_leg_aba_world, pcg_sc_robot_rnea},
+      {"pinocchio_cg_local_sincos", nullptr, pcg_sc_leg_crba_local, pcg_sc_leg_aba_local, nullptr}};
+  for (const Variant &var : variants) {
+    const Kernel id = var.id, m = var.m, fd = var.fd, rob = var.robot;
+    if (id)
+      out.push_back(run(var.name, "leg_inverse_dynamics", nleg, [&, id](int i) { id(&xid[i * 3 * kDof], buf); g_sink[0] += buf[0]; },
+                        [&, id](int i) { id(&xid[i * 3 * kDof], buf); return maxdiff(buf, legs[i].id, kDof); }));
+    out.push_back(run(var.name, "leg_mass_matrix", nleg, [&, m](int i) { m(legs[i].q, buf); g_sink[0] += buf[0]; },
+                      [&, m](int i) { m(legs[i].q, buf); return m_error(i); }));
+    out.push_back(run(var.name, "leg_forward_dynamics", nleg, [&, fd](int i) { fd(&xfd[i * 3 * kDof], buf); g_sink[0] += buf[0]; },
+                      [&, fd](int i) { fd(&xfd[i * 3 * kDof], buf); return maxdiff(buf, legs[i].fd, kDof); }));
+    if (rob)
+      out.push_back(run(var.name, "robot_inverse_dynamics", nrob, [&, rob](int i) { rob(&xr[i * rx], buf); g_sink[0] += buf[0]; },
+                        [&, rob](int i) { rob(&xr[i * rx], buf);
+                                          double e = maxdiff(buf, robots[i].wrench, 6);
+                                          for (int k = 0; k < kJ; ++k) e = std::max(e, std::fabs(buf[6 + perm[k]] - robots[i].tau[k]));
+                                          return e; }));
+  }
 
   // ---- MuJoCo ----
   char err[1000];

@@ -37,6 +37,7 @@ from hexgen.description import load_robot  # noqa: E402
 from hexgen.emit.generate import generate  # noqa: E402
 from hexgen.emit.writer import write_tree  # noqa: E402
 from hexgen.export import robot_to_mjcf, robot_to_urdf  # noqa: E402
+import pinocchio_cg  # noqa: E402
 from pinocchio_cxx import compile_flags, link_flags  # noqa: E402
 from results_file import merge  # noqa: E402
 
@@ -116,6 +117,24 @@ def numpy_timings(ref, legs, repeats):
     return out
 
 
+def operation_counts(gen: Path, pcg_objects) -> dict:
+    """(contender, function) -> compiled op counts (pinocchio_cg.op_counts) for hexgen's kernels and
+    Pinocchio-CG's functions; hexgen's kernels exclude the wrapper's one sincos, which is counted as trig."""
+    model = "paper_leg"
+    hexgen_kernels = {"leg_inverse_dynamics": f"hxk_{model}_inverse_dynamics_free", "leg_mass_matrix": f"hxk_{model}_mass_matrix",
+                      "leg_forward_dynamics": f"hxk_{model}_forward_dynamics", "robot_inverse_dynamics": "hxk_robot_inverse_dynamics_unloaded"}
+    counts = pinocchio_cg.op_counts(BUILD / "lib" / "libhexgen.a", list(hexgen_kernels.values()))
+    out = {("hexgen", f): {**counts[k], "trig": 1} for f, k in hexgen_kernels.items()}
+    plain = pinocchio_cg.op_counts(pcg_objects[0], list(pinocchio_cg.LEG_FUNCTIONS.values()))
+    for function, k in pinocchio_cg.LEG_FUNCTIONS.items():
+        local = function.endswith("_local")
+        base = function.removesuffix("_local")
+        out[("pinocchio_cg_local" if local else "pinocchio_cg", base)] = plain[k]
+        # the same algebra, the libm calls replaced by one inline sincos (not counted, as for hexgen)
+        out[("pinocchio_cg_local_sincos" if local else "pinocchio_cg_sincos", base)] = {**plain[k], "trig": 1}
+    return out
+
+
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--states", type=int, default=2000)
@@ -146,16 +165,24 @@ def main() -> int:
     mj = Path(mujoco.__file__).parent
     mjlib = next(mj.glob("libmujoco.so*"))
     exe = BUILD / "dynamics_bench"
+    print("Pinocchio + CppADCodeGen: generating its C (the generator compiles once, ~2.5 min) ...", file=sys.stderr)
+    pcg = pinocchio_cg.generate(BUILD, BUILD / "pin_leg.txt", BUILD / "pin_robot.txt")
+    pcg_sc = pinocchio_cg.with_hexgen_sincos(pcg, robot.leg_dof, 7, robot.num_legs * robot.leg_dof)
+    pcg_objects = pinocchio_cg.compile_objects(BUILD, [pcg, pcg_sc], [gen, ROOT / "c_runtime"])
     print("compiling the C++ harness (Pinocchio templates take a minute) ...", file=sys.stderr)
     subprocess.run([*compile_flags(), f"-I{gen}", f"-I{mj / 'include'}", str(ROOT / "benchmarks" / "dynamics_bench.cpp"),
-                    str(BUILD / "lib" / "libhexgen.a"), *link_flags(), str(mjlib), f"-Wl,-rpath,{mj}", "-lm", "-o", str(exe)],
-                   check=True)
+                    *map(str, pcg_objects), str(BUILD / "lib" / "libhexgen.a"), *link_flags(), str(mjlib), f"-Wl,-rpath,{mj}",
+                    "-lm", "-o", str(exe)], check=True)
+    records_ops = operation_counts(gen, pcg_objects)
     print("timing ...", file=sys.stderr)
     proc = subprocess.run([str(exe), str(BUILD / "states.bin"), str(BUILD / "pin_leg.txt"), str(BUILD / "pin_robot.txt"),
                            str(BUILD / "leg.xml"), str(BUILD / "robot.xml"), str(args.repeats)],
                           capture_output=True, text=True, check=True)
     records = [json.loads(line) for line in proc.stdout.splitlines() if line.strip()]
     records += numpy_timings(ref, legs, 3)
+    for r in records:   # the compiled operation counts of the kernels behind each (contender, function)
+        if (r["contender"], r["function"]) in records_ops:
+            r["ops"] = records_ops[(r["contender"], r["function"])]
     out = merge("dynamics", records)
     base = {r["function"]: r["median_ns"] for r in records if r["contender"] == "hexgen"}
     loop = {r["function"]: r.get("loop_mean_ns") for r in records if r["contender"] == "hexgen"}

@@ -1,0 +1,103 @@
+"""Pinocchio's own generated code as a benchmark contender (issue 16): build the generator
+(pinocchio_cg_gen.cpp, Pinocchio + CppADCodeGen from the package index: cmeel-cppad, cmeel-cppadcodegen),
+write its C, make the variant with hexgen's inline sincos, and count the operations of every
+contender's compiled code the same way.
+
+Operation count: the floating-point arithmetic instructions of the function as compiled for the benchmark
+(-O3 -march=native -ffp-contract=fast; objdump): add, sub, mul, div, sqrt, fused multiply-add (one each,
+scalar or packed), and negations, plus calls to sin / cos / sincos (libm; hexgen's inline hx_rt_sincos,
+one per call for all joints, is not a call and its polynomial is not counted, for hexgen as for the
+Pinocchio-CG variant that uses it, whose algebra is the plain variant's). The compiler has folded constants and
+contracted a*b+c on every contender alike, so this is what each one executes; the counts hexgen's REPORT.md
+gives (CasADi's instructions before the compiler) are printed beside them.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+import subprocess
+from pathlib import Path
+
+from pinocchio_cxx import DEFINES, cmeel_prefix
+
+ROOT = Path(__file__).resolve().parents[1]
+GENERATOR = ROOT / "benchmarks" / "pinocchio_cg_gen.cpp"
+C_FLAGS = ["-std=c99", "-O3", "-march=native", "-ffp-contract=fast", "-DNDEBUG"]
+LEG_FUNCTIONS = {"leg_inverse_dynamics": "pcg_leg_rnea", "leg_mass_matrix": "pcg_leg_crba_world",
+                 "leg_mass_matrix_local": "pcg_leg_crba_local", "leg_forward_dynamics": "pcg_leg_aba_world",
+                 "leg_forward_dynamics_local": "pcg_leg_aba_local", "robot_inverse_dynamics": "pcg_robot_rnea"}
+
+
+def generator(build: Path) -> Path:
+    """The compiled generator, rebuilt only when its source changes (Pinocchio's templates on the AD scalar
+    take ~2.5 min to compile)."""
+    digest = hashlib.sha256(GENERATOR.read_bytes()).hexdigest()[:12]
+    exe = build / f"pinocchio_cg_gen_{digest}"
+    if not exe.exists():
+        cmeel = cmeel_prefix()
+        subprocess.run(["g++", "-std=c++17", "-O1", "-DNDEBUG", "-w", *DEFINES, f"-I{cmeel / 'include'}",
+                        f"-I{cmeel / 'include' / 'eigen3'}", str(GENERATOR), f"-L{cmeel / 'lib'}", "-lpinocchio_default",
+                        "-lboost_serialization", f"-Wl,-rpath,{cmeel / 'lib'}", "-ldl", "-o", str(exe)], check=True)
+    return exe
+
+
+def generate(build: Path, pin_leg: Path, pin_robot: Path) -> Path:
+    """Pinocchio-CG's C for the leg and robot functions (pinocchio_cg_gen.cpp's header comment)."""
+    out = build / "pcg_kernels.c"
+    subprocess.run([str(generator(build)), str(pin_leg), str(pin_robot), str(out)], check=True)
+    return out
+
+
+def with_hexgen_sincos(source: Path, leg_dof: int, robot_offset: int, robot_joints: int) -> Path:
+    """The same code with every sin(x[k]) / cos(x[k]) of a joint angle taken from one call of hexgen's
+    inline hx_rt_sincos at the top of the function (functions renamed pcg_sc_*): the algebra compared
+    apart from the trigonometry. Every trig call of Pinocchio-CG's code here is of an input angle."""
+    text = source.read_text()
+    out = ['/* Pinocchio-CG code with hexgen\'s sincos, written by benchmarks/pinocchio_cg.py. */\n#include <math.h>\n'
+           '#include "hexgen.h"\n#include "hx_runtime.h"\n']
+    for m in re.finditer(r"void (pcg_\w+)\(const double \*x, double \*y\) \{\n(.*?)\n\}\n", text, re.S):
+        name, body = m.group(1), m.group(2)
+        first, count = (robot_offset, robot_joints) if name == "pcg_robot_rnea" else (0, leg_dof)
+
+        def trig(match, first=first, count=count):
+            k = int(match.group(2)) - first
+            if not 0 <= k < count:
+                raise ValueError(f"{name}: {match.group(0)} is not of a joint angle")
+            return f"hx_cs[{k + (count if match.group(1) == 'sin' else 0)}]"
+        body = re.sub(r"\b(sin|cos)\(x\[(\d+)\]\)", trig, body)
+        if re.search(r"\b(sin|cos)\(", body):
+            raise ValueError(f"{name}: a trig call of something other than an input angle")
+        out.append(f"void {name.replace('pcg_', 'pcg_sc_')}(const double *x, double *y) {{\n"
+                   f"  double hx_cs[{2 * count}];\n  hx_rt_sincos(x + {first}, {count}, hx_cs);\n{body}\n}}\n")
+    path = source.with_name("pcg_kernels_sincos.c")
+    path.write_text("\n".join(out))
+    return path
+
+
+def compile_objects(build: Path, sources: list[Path], include: list[Path]) -> list[Path]:
+    objs = []
+    for src in sources:
+        obj = build / (src.stem + ".o")
+        subprocess.run(["gcc", *C_FLAGS, *(f"-I{p}" for p in include), "-c", str(src), "-o", str(obj)], check=True)
+        objs.append(obj)
+    return objs
+
+
+_ARITH = re.compile(r"\bv?(add|sub|mul|div|sqrt)[sp][sd]\b|\bv?fn?m(add|sub)\d{3}[sp][sd]\b")
+_NEG = re.compile(r"\bv?xorp[sd]\b")           # x -> -x is a sign-bit flip
+# a libm call: in a linked binary "call ... <sincos@plt>", in an object file its relocation line
+_TRIG = re.compile(r"call\s+\S*<(sin|cos|sincos)f?(@plt)?>|R_X86_64_PLT32\s+(sin|cos|sincos)f?-0x4")
+
+
+def op_counts(binary: Path, functions: list[str]) -> dict[str, dict[str, int]]:
+    """{function: {"arith": n, "neg": n, "trig": n}} from the disassembly of ``binary`` (module doc)."""
+    text = subprocess.run(["objdump", "-dr", "--no-show-raw-insn", str(binary)], capture_output=True, text=True, check=True).stdout
+    out = {}
+    for fn in functions:
+        m = re.search(rf"^[0-9a-f]+ <{re.escape(fn)}>:\n(.*?)(?=\n[0-9a-f]+ <|\Z)", text, re.S | re.M)
+        if not m:
+            raise ValueError(f"{fn} not found in {binary}")
+        body = m.group(1)
+        out[fn] = {"arith": len(_ARITH.findall(body)), "neg": len(_NEG.findall(body)), "trig": len(_TRIG.findall(body))}
+    return out
