@@ -120,17 +120,19 @@ def leg_model_functions(model: LegModel) -> list[SymbolicFunction]:
     return out
 
 
+def robot_symbols(L: int, n: int):
+    """The full-robot functions' input symbols: per leg cos q, sin q, qd, qdd; then g, omega, domega, accel."""
+    per_leg = ([_vec(f"{name}{j}_", n) for j in range(L)] for name in ("cq", "sq", "qd", "qdd"))
+    return (*per_leg, tuple(sp.Matrix(_vec(s, 3)) for s in ("g", "w", "dw", "acc")))
+
+
 def robot_function(robot: Robot, loaded: bool = True) -> SymbolicFunction:
     """Full-robot inverse dynamics (paper Eq. 27-28), body frame. loaded=False: every foot unloaded
     (f = 0, no f input), the form the control step needs for its tau0 and W0."""
     t0 = time.perf_counter()
     L, n = robot.num_legs, robot.leg_dof
-    cq = [_vec(f"cq{j}_", n) for j in range(L)]
-    sq = [_vec(f"sq{j}_", n) for j in range(L)]
-    qd = [_vec(f"qd{j}_", n) for j in range(L)]
-    qdd = [_vec(f"qdd{j}_", n) for j in range(L)]
+    cq, sq, qd, qdd, (g, w, dw, acc) = robot_symbols(L, n)
     f = [sp.Matrix(_vec(f"f{j}_", 3)) if loaded else sp.zeros(3, 1) for j in range(L)]
-    g, w, dw, acc = (sp.Matrix(_vec(s, 3)) for s in ("g", "w", "dw", "acc"))
     prog = Program("y")
     taus, wrench = robot_inverse_dynamics(prog, robot, cq, sq, qd, qdd, f, g, w, dw, acc)
     flat = lambda vs: tuple(x for v in vs for x in v)

@@ -107,14 +107,10 @@ def robot_regressor_columns(prog: Program, robot: Robot, cq, sq, qd, qdd, g, ome
 
 def robot_regressor_function(robot: Robot):
     """(SymbolicFunction "robot_regressor": Y_b, (L n + 6) x nb row-major, body frame; BaseParameters)."""
-    from .functions import SymbolicFunction, _port, _vec
+    from .functions import SymbolicFunction, _port, robot_symbols
     t0 = time.perf_counter()
     L, n = robot.num_legs, robot.leg_dof
-    cq = [_vec(f"cq{j}_", n) for j in range(L)]
-    sq = [_vec(f"sq{j}_", n) for j in range(L)]
-    qd = [_vec(f"qd{j}_", n) for j in range(L)]
-    qdd = [_vec(f"qdd{j}_", n) for j in range(L)]
-    g, w, dw, acc = (sp.Matrix(_vec(s, 3)) for s in ("g", "w", "dw", "acc"))
+    cq, sq, qd, qdd, (g, w, dw, acc) = robot_symbols(L, n)
     prog = Program("z")
     columns = robot_regressor_columns(prog, robot, cq, sq, qd, qdd, g, w, dw, acc)
     base = robot_base_parameters(robot)
