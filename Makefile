@@ -61,7 +61,7 @@ test-steps: deps-test $(PY)
 
 # Refresh the checked-in generated/ after changing the default description or the generator.
 regenerate: $(PY)
-	$(VENV)/bin/hexgen generate configs/hexapod_paper.toml -o generated
+	$(VENV)/bin/hexgen generate configs/hexapod_paper.toml -o generated --robot-regressor
 
 verify: $(PY)
 	$(VENV)/bin/hexgen verify $(CONFIG)

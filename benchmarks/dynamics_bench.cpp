@@ -1,6 +1,7 @@
 // dynamics_bench.cpp -- the generated dynamics against Pinocchio and MuJoCo, in one process.
 //
-//   dynamics_bench STATES.bin PIN_LEG.txt PIN_ROBOT.txt LEG.xml ROBOT.xml REPEATS
+//   dynamics_bench STATES.bin PIN_LEG.txt PIN_ROBOT.txt LEG.xml ROBOT.xml REPEATS FOOT
+// (FOOT: leg 0's foot frame in the URDF export and site in the MJCF export, e.g. front_left_foot)
 //
 // Every contender computes the same quantity on the same states (leg 0 of the default robot on a
 // fixed body; the whole robot on a free-floating platform with identity orientation and zero linear
@@ -126,7 +127,8 @@ double maxdiff(const double *a, const double *b, int n) {
 }  // namespace
 
 int main(int argc, char **argv) {
-  if (argc != 7) { std::fprintf(stderr, "usage: %s STATES PIN_LEG PIN_ROBOT LEG.xml ROBOT.xml REPEATS\n", argv[0]); return 2; }
+  if (argc != 8) { std::fprintf(stderr, "usage: %s STATES PIN_LEG PIN_ROBOT LEG.xml ROBOT.xml REPEATS FOOT\n", argv[0]); return 2; }
+  const char *foot_name = argv[7];
   const int repeats = std::atoi(argv[6]);
   std::ifstream in(argv[1], std::ios::binary);
   int32_t nleg = 0, nrob = 0;
@@ -191,7 +193,7 @@ int main(int argc, char **argv) {
   pleg.loadFromText(argv[2]);
   prob.loadFromText(argv[3]);
   pinocchio::Data dleg(pleg), drob(prob);
-  const auto foot = pleg.getFrameId("front_left_foot");
+  const auto foot = pleg.getFrameId(foot_name);
   using Vec = Eigen::VectorXd;
   auto vec = [](const double *p, int n) { return Eigen::Map<const Vec>(p, n); };
   Vec v0 = Vec::Zero(kDof);
@@ -291,7 +293,7 @@ int main(int argc, char **argv) {
   mjModel *mleg = mj_loadXML(argv[4], nullptr, err, sizeof err), *mrob = mj_loadXML(argv[5], nullptr, err, sizeof err);
   if (!mleg || !mrob) { std::fprintf(stderr, "MuJoCo: %s\n", err); return 2; }
   mjData *dl = mj_makeData(mleg), *dr = mj_makeData(mrob);
-  const int site = mj_name2id(mleg, mjOBJ_SITE, "front_left_foot");
+  const int site = mj_name2id(mleg, mjOBJ_SITE, foot_name);
   auto setleg = [&](const LegState &s, bool vel) {
     for (int k = 0; k < kDof; ++k) { dl->qpos[k] = s.q[k]; dl->qvel[k] = vel ? s.qd[k] : 0; }
   };

@@ -41,7 +41,7 @@ import pinocchio_cg  # noqa: E402
 from pinocchio_cxx import compile_flags, link_flags  # noqa: E402
 from results_file import merge  # noqa: E402
 
-BUILD = ROOT / "build" / "bench_dynamics"
+BUILD_ROOT = ROOT / "build" / "bench_dynamics"   # the default robot's folder; other robots get a subfolder
 
 
 def states(robot, n_leg: int, n_robot: int, seed: int = 0):
@@ -77,19 +77,19 @@ def states(robot, n_leg: int, n_robot: int, seed: int = 0):
     return legs, robots, ref
 
 
-def pinocchio_models(robot, one_leg):
+def pinocchio_models(robot, one_leg, build: Path):
     import pinocchio as pin
-    BUILD.mkdir(parents=True, exist_ok=True)
-    (BUILD / "leg.urdf").write_text(robot_to_urdf(one_leg))
-    (BUILD / "robot.urdf").write_text(robot_to_urdf(robot))
-    leg = pin.buildModelFromUrdf(str(BUILD / "leg.urdf"))
-    rob = pin.buildModelFromUrdf(str(BUILD / "robot.urdf"), pin.JointModelFreeFlyer())
+    build.mkdir(parents=True, exist_ok=True)
+    (build / "leg.urdf").write_text(robot_to_urdf(one_leg))
+    (build / "robot.urdf").write_text(robot_to_urdf(robot))
+    leg = pin.buildModelFromUrdf(str(build / "leg.urdf"))
+    rob = pin.buildModelFromUrdf(str(build / "robot.urdf"), pin.JointModelFreeFlyer())
     leg.armature[:] = [float(j.motor_inertia) for j in one_leg.legs[0].model.joints]
     rob.armature[6:] = [float(j.motor_inertia) for lg in robot.legs for j in lg.model.joints]
     leg.gravity.linear[:] = (0.0, 0.0, -9.81)
     rob.gravity.linear[:] = (0.0, 0.0, -9.81)
-    leg.saveToText(str(BUILD / "pin_leg.txt"))
-    rob.saveToText(str(BUILD / "pin_robot.txt"))
+    leg.saveToText(str(build / "pin_leg.txt"))
+    rob.saveToText(str(build / "pin_robot.txt"))
     # Pinocchio orders the URDF's branches by its own rule: map our joint k to its velocity index
     perm = [rob.joints[rob.getJointId(f"{lg.name}_{j.name}")].idx_v - 6 for lg in robot.legs for j in lg.model.joints]
     return np.array(perm, dtype=np.int32)
@@ -117,13 +117,12 @@ def numpy_timings(ref, legs, repeats):
     return out
 
 
-def operation_counts(gen: Path, pcg_objects) -> dict:
+def operation_counts(build: Path, model: str, pcg_objects) -> dict:
     """(contender, function) -> compiled op counts (pinocchio_cg.op_counts) for hexgen's kernels and
     Pinocchio-CG's functions; hexgen's kernels exclude the wrapper's one sincos, which is counted as trig."""
-    model = "paper_leg"
     hexgen_kernels = {"leg_inverse_dynamics": f"hxk_{model}_inverse_dynamics_free", "leg_mass_matrix": f"hxk_{model}_mass_matrix",
                       "leg_forward_dynamics": f"hxk_{model}_forward_dynamics", "robot_inverse_dynamics": "hxk_robot_inverse_dynamics_unloaded"}
-    counts = pinocchio_cg.op_counts(BUILD / "lib" / "libhexgen.a", list(hexgen_kernels.values()))
+    counts = pinocchio_cg.op_counts(build / "lib" / "libhexgen.a", list(hexgen_kernels.values()))
     out = {("hexgen", f): {**counts[k], "trig": 1} for f, k in hexgen_kernels.items()}
     plain = pinocchio_cg.op_counts(pcg_objects[0], list(pinocchio_cg.LEG_FUNCTIONS.values()))
     for function, k in pinocchio_cg.LEG_FUNCTIONS.items():
@@ -139,6 +138,8 @@ def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--states", type=int, default=2000)
     ap.add_argument("--repeats", type=int, default=20)
+    ap.add_argument("--config", type=Path, default=ROOT / "configs" / "hexapod_paper.toml",
+                    help="robot description (default: the paper's hexapod; others are recorded as suite dynamics_<robot>)")
     args = ap.parse_args()
     try:
         import mujoco
@@ -146,13 +147,16 @@ def main() -> int:
     except ImportError as e:
         print(f"dynamics benchmark needs the bench extras (pip install -e '.[bench]'): {e}", file=sys.stderr)
         return 2
-    robot = load_robot(ROOT / "configs" / "hexapod_paper.toml")
+    robot = load_robot(args.config)
+    default = args.config.resolve() == (ROOT / "configs" / "hexapod_paper.toml").resolve()
+    BUILD = BUILD_ROOT if default else BUILD_ROOT / robot.name
+    suite = "dynamics" if default else f"dynamics_{robot.name}"
     one_leg = dataclasses.replace(robot, legs=(robot.legs[0],))
     BUILD.mkdir(parents=True, exist_ok=True)
     print("generating and building the C ...", file=sys.stderr)
     gen = write_tree(generate(robot).files, BUILD / "gen")
     build_host(gen, BUILD / "lib", opt="-O3 -march=native -ffp-contract=fast")
-    perm = pinocchio_models(robot, one_leg)
+    perm = pinocchio_models(robot, one_leg, BUILD)
     (BUILD / "leg.xml").write_text(robot_to_mjcf(one_leg, fixed_base=True, contacts=False))
     (BUILD / "robot.xml").write_text(robot_to_mjcf(robot, fixed_base=False, contacts=False))
     print("computing reference states ...", file=sys.stderr)
@@ -166,24 +170,24 @@ def main() -> int:
     mjlib = next(mj.glob("libmujoco.so*"))
     exe = BUILD / "dynamics_bench"
     print("Pinocchio + CppADCodeGen: generating its C (the generator compiles once, ~2.5 min) ...", file=sys.stderr)
-    pcg = pinocchio_cg.generate(BUILD, BUILD / "pin_leg.txt", BUILD / "pin_robot.txt")
+    pcg = pinocchio_cg.generate(BUILD, BUILD / "pin_leg.txt", BUILD / "pin_robot.txt", generator_dir=BUILD_ROOT)
     pcg_sc = pinocchio_cg.with_hexgen_sincos(pcg, robot.leg_dof, 7, robot.num_legs * robot.leg_dof)
     pcg_objects = pinocchio_cg.compile_objects(BUILD, [pcg, pcg_sc], [gen, ROOT / "c_runtime"])
     print("compiling the C++ harness (Pinocchio templates take a minute) ...", file=sys.stderr)
     subprocess.run([*compile_flags(), f"-I{gen}", f"-I{mj / 'include'}", str(ROOT / "benchmarks" / "dynamics_bench.cpp"),
                     *map(str, pcg_objects), str(BUILD / "lib" / "libhexgen.a"), *link_flags(), str(mjlib), f"-Wl,-rpath,{mj}",
                     "-lm", "-o", str(exe)], check=True)
-    records_ops = operation_counts(gen, pcg_objects)
+    records_ops = operation_counts(BUILD, robot.legs[0].model.name, pcg_objects)
     print("timing ...", file=sys.stderr)
     proc = subprocess.run([str(exe), str(BUILD / "states.bin"), str(BUILD / "pin_leg.txt"), str(BUILD / "pin_robot.txt"),
-                           str(BUILD / "leg.xml"), str(BUILD / "robot.xml"), str(args.repeats)],
+                           str(BUILD / "leg.xml"), str(BUILD / "robot.xml"), str(args.repeats), f"{robot.legs[0].name}_foot"],
                           capture_output=True, text=True, check=True)
     records = [json.loads(line) for line in proc.stdout.splitlines() if line.strip()]
     records += numpy_timings(ref, legs, 3)
     for r in records:   # the compiled operation counts of the kernels behind each (contender, function)
         if (r["contender"], r["function"]) in records_ops:
             r["ops"] = records_ops[(r["contender"], r["function"])]
-    out = merge("dynamics", records)
+    out = merge(suite, records)
     base = {r["function"]: r["median_ns"] for r in records if r["contender"] == "hexgen"}
     loop = {r["function"]: r.get("loop_mean_ns") for r in records if r["contender"] == "hexgen"}
     print(f"{'function':<24} {'contender':<16} {'median ns':>10} {'p99 ns':>9} {'loop ns':>9} {'max err':>9} "

@@ -42,10 +42,11 @@ def generator(build: Path) -> Path:
     return exe
 
 
-def generate(build: Path, pin_leg: Path, pin_robot: Path) -> Path:
-    """Pinocchio-CG's C for the leg and robot functions (pinocchio_cg_gen.cpp's header comment)."""
+def generate(build: Path, pin_leg: Path, pin_robot: Path, generator_dir: Path | None = None) -> Path:
+    """Pinocchio-CG's C for the leg and robot functions (pinocchio_cg_gen.cpp's header comment); the
+    generator is built in (and reused from) generator_dir, by default ``build``."""
     out = build / "pcg_kernels.c"
-    subprocess.run([str(generator(build)), str(pin_leg), str(pin_robot), str(out)], check=True)
+    subprocess.run([str(generator(generator_dir or build)), str(pin_leg), str(pin_robot), str(out)], check=True)
     return out
 
 

@@ -19,8 +19,9 @@ QUADRUPED = CONFIGS / "quadruped_4dof.toml"
 
 
 def build_library(config: Path, folder: Path) -> tuple:
+    """(robot, generated folder, library), with the full-robot regressor (tests/test_robot_regressor.py)."""
     robot = load_robot(config)
-    return (robot, *build_model(robot, folder))
+    return (robot, *build_model(robot, folder, robot_regressor=True))
 
 
 @pytest.fixture(scope="session")
@@ -64,7 +65,7 @@ def _imported(tmp_path_factory, name):
     toml = folder / f"{name}.toml"
     assert main(["import", str(robots_folder() / REAL_ROBOTS[name]), "-o", str(toml), "-q"]) == 0
     robot = load_robot(toml)
-    return (robot, *build_model(robot, folder / "lib"))
+    return (robot, *build_model(robot, folder / "lib", robot_regressor=True))
 
 
 @pytest.fixture(scope="session")

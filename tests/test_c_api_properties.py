@@ -30,7 +30,8 @@ SETTINGS = settings(max_examples=150, deadline=None, suppress_health_check=[Heal
 @pytest.fixture(scope="module", params=["double", "float"])
 def build(request, tmp_path_factory):
     robot = load_robot(PAPER)
-    _, lib = build_model(robot, tmp_path_factory.mktemp(f"props_{request.param}"), precision=request.param)
+    _, lib = build_model(robot, tmp_path_factory.mktemp(f"props_{request.param}"), precision=request.param,
+                         robot_regressor=True)
     return robot, lib, request.param, [LegReference(leg) for leg in robot.legs]
 
 

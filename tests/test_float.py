@@ -25,7 +25,7 @@ FLOAT_FLAGS = "-Wdouble-promotion -Wconversion -Wshadow"
 def float_build(request, tmp_path_factory):
     robot = load_robot(request.param)
     folder = tmp_path_factory.mktemp("float")
-    gen = write_tree(generate(robot, precision="float").files, folder / "gen")
+    gen = write_tree(generate(robot, precision="float", robot_regressor=True).files, folder / "gen")
     so = build_host(gen, folder / "build", extra_cflags=FLOAT_FLAGS)
     return robot, gen, HexgenLibrary(so, gen / "hexgen.json"), folder
 

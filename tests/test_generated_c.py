@@ -104,7 +104,7 @@ def test_regeneration_is_byte_identical_across_processes(tmp_path):
 
 def test_checked_in_generated_folder_is_current():
     """generated/ must be exactly what the generator writes for the default robot today (make regenerate)."""
-    files = generate(load_robot(PAPER)).files
+    files = generate(load_robot(PAPER), robot_regressor=True).files
     folder = ROOT / "generated"
     on_disk = sorted(p.name for p in folder.iterdir())
     assert on_disk == sorted(files), "generated/ has missing or extra files: run `make regenerate`"

@@ -160,7 +160,7 @@ def test_joint_friction_columns_in_both_regressors(tmp_path):
         return f'{line.group(1)}\nviscous_friction = "{v} N*m*s/rad"\ncoulomb_friction = "{c} N*m"'
     path.write_text(re.sub(r'^(motor_inertia = .*)$', with_friction, PAPER.read_text(), flags=re.M))
     robot = load_robot(path)
-    _, lib = build_model(robot, tmp_path / "lib")
+    _, lib = build_model(robot, tmp_path / "lib", robot_regressor=True)
     names = lib.leg_base_parameter_names(0)
     assert names[-6:] == ["FV1", "FV2", "FV3", "FC1", "FC2", "FC3"]
     np.testing.assert_array_equal(lib.leg_base_parameters(0)[-6:], fv + fc)

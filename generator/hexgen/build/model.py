@@ -12,9 +12,11 @@ from ..runtime import HexgenLibrary
 from .host import build_host
 
 
-def build_model(robot: Robot, folder: str | Path, precision: str = "double", opt: str = "-O2"):
-    """folder/generated (the C) and folder/build (libhexgen.a/.so); returns (generated folder, library)."""
+def build_model(robot: Robot, folder: str | Path, precision: str = "double", opt: str = "-O2",
+                robot_regressor: bool = False):
+    """folder/generated (the C) and folder/build (libhexgen.a/.so); returns (generated folder, library).
+    robot_regressor: also hx_robot_regressor (emit.generate.generate)."""
     folder = Path(folder)
-    gen = write_tree(generate(robot, precision=precision).files, folder / "generated")
+    gen = write_tree(generate(robot, precision=precision, robot_regressor=robot_regressor).files, folder / "generated")
     so = build_host(gen, folder / "build", opt=opt)
     return Path(gen), HexgenLibrary(so, Path(gen) / "hexgen.json")

@@ -157,13 +157,14 @@ def _set_robot_parameters(ref: RobotReference, pi: np.ndarray) -> None:
 
 
 def numeric_robot_regressor(robot: Robot, q, qd, qdd, g, omega, domega, accel) -> np.ndarray:
-    """(L n + 6) x (10 + 11 L n) standard regressor of the robot ([tau; W], unloaded feet), numerically."""
+    """(L n + 6) x (10 + 11 L n, + 2 L n with friction) standard regressor of the robot ([tau; W], unloaded
+    feet), numerically: platform first, then every leg's parameters in symbolic/robot_regressor's order."""
     ref = RobotReference(robot)
     unit = {"M", "XX", "YY", "ZZ"}
     pi0 = np.array([1.0 if k in unit else 0.0 for k in KINDS[:10]] +
                    [x for leg in robot.legs for x in [1.0 if k in unit else 0.0 for _ in range(leg.model.dof) for k in KINDS]
                     + [0.0] * (_leg_size(leg) - len(KINDS) * leg.model.dof)])
-    f, count, N = np.zeros(3 * robot.num_legs), pi0.size, robot.num_legs * robot.leg_dof
+    f, count = np.zeros(3 * robot.num_legs), pi0.size
 
     def stacked(pi):
         _set_robot_parameters(ref, pi)

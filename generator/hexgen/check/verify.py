@@ -103,10 +103,10 @@ def _against_numpy(robot, lib, samples, seed):
             n = robot.leg_dof
             tau = tau + np.concatenate([friction_torque(leg, QD[k * n:(k + 1) * n]) for k, leg in enumerate(robot.legs)])
             reg.add(lib.robot_regressor(Q, QD, QDD, g, w, dw, a) @ lib.robot_base_parameters(), np.concatenate([tau, W]))
-    return [a.r for a in acc.values()] + [rob.r] + ([reg.r] if reg else []) + _base_parameter_rows(robot, seed)
+    return [a.r for a in acc.values()] + [rob.r] + ([reg.r] if reg else []) + _base_parameter_rows(robot, seed, reg is not None)
 
 
-def _base_parameter_rows(robot, seed) -> list[CheckResult]:
+def _base_parameter_rows(robot, seed, whole_robot: bool) -> list[CheckResult]:
     """The symbolic base parameters of each leg model against a QR with pivoting of the NumPy regressor:
     equal count, and W = W_b P (same combinations); a count mismatch is reported as an error of 1."""
     from ..symbolic.base_parameters import base_parameters
@@ -116,12 +116,14 @@ def _base_parameter_rows(robot, seed) -> list[CheckResult]:
         check = check_base_parameters(leg, base_parameters(leg.model), samples=30, seed=seed)
         worst = max(worst, check.combination_error if check.rank == check.symbolic_count and check.independent else 1.0)
         legs += 1
-    from ..symbolic.robot_regressor import robot_base_parameters
-    from .base_numeric import check_robot_base_parameters
-    whole = check_robot_base_parameters(robot, robot_base_parameters(robot), samples=8, seed=seed)
-    error = whole.combination_error if whole.rank == whole.symbolic_count and whole.independent else 1.0
-    return [CheckResult("base_parameters", "QR of the NumPy regressor", legs, worst, worst, 1e-9),
-            CheckResult("robot_base_parameters", "QR of the NumPy regressor", 1, error, error, 1e-9)]
+    rows = [CheckResult("base_parameters", "QR of the NumPy regressor", legs, worst, worst, 1e-9)]
+    if whole_robot:   # the generated folder has hx_robot_regressor: its grouping too
+        from ..symbolic.robot_regressor import robot_base_parameters
+        from .base_numeric import check_robot_base_parameters
+        whole = check_robot_base_parameters(robot, robot_base_parameters(robot), samples=8, seed=seed)
+        error = whole.combination_error if whole.rank == whole.symbolic_count and whole.independent else 1.0
+        rows.append(CheckResult("robot_base_parameters", "QR of the NumPy regressor", 1, error, error, 1e-9))
+    return rows
 
 
 def _identities(robot, lib, samples, seed):

@@ -14,7 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from .errors import DescriptionError
-from .model import Body, Joint, Leg, LegModel, Link, MdhRow, Mount, Robot
+from .model import Body, Leg, Mount, Robot
+from .leg_model_table import leg_model
 from .urdf_source import read_urdf_table
 from .units import MIN_MAGNITUDE, Angle, UnitError, check_range, example_unit, exact_number, parse_angle, parse_quantity, unit_factor
 
@@ -173,7 +174,7 @@ def load_robot_text(text: str, path: Path) -> Robot:
     models_t = top["leg_models"]
     if not isinstance(models_t, dict) or not models_t:
         rd.fail("leg_models", "expected at least one [leg_models.NAME] table", "add [leg_models.my_leg] with joints and contact")
-    models = {key: _leg_model(rd, key, value) for key, value in models_t.items()}
+    models = {key: leg_model(rd, key, value) for key, value in models_t.items()}
 
     legs_t = top["legs"]
     if not isinstance(legs_t, list) or not legs_t:
@@ -203,10 +204,6 @@ def load_robot_text(text: str, path: Path) -> Robot:
     used = tuple(m for k, m in models.items() if any(leg.model is m for leg in legs))
     urdf = read_urdf_table(rd, top["urdf"], legs) if "urdf" in top else None
     return Robot(name, str(path), gravity, friction, body, used, tuple(legs), urdf)
-
-
-# Optional joint fields: the URDF's velocity limit, and joint friction for identification (model.Joint).
-JOINT_OPTIONAL = ("velocity_max", "viscous_friction", "coulomb_friction")
 
 
 def read_text_file(path: Path, what: str) -> str:
@@ -261,62 +258,3 @@ def _exact_atan2_deg(y: Fraction, x: Fraction) -> Angle:
     if abs(y) == abs(x):
         return Angle.from_degrees(Fraction({(1, 1): 45, (1, -1): 135, (-1, 1): -45, (-1, -1): -135}[(sy, sx)]))
     return Angle.from_radians(math.atan2(float(y), float(x)))
-
-
-def _leg_model(rd: _Reader, key: str, value) -> LegModel:
-    field = f"leg_models.{key}"
-    rd.string(key, field)
-    t = rd.table(value, field, ("joints", "contact"), ("ik_knee", "ik_hip"))
-    joints_t = t["joints"]
-    if not isinstance(joints_t, list) or not joints_t:
-        rd.fail(f"{field}.joints", "expected at least one [[...joints]] entry", f"add [[{field}.joints]] tables, one per revolute joint")
-    joints, names = [], set()
-    for i, jt in enumerate(joints_t):
-        f = f"{field}.joints[{i}]"
-        mdh = ("gamma", "b", "alpha", "d")
-        common_req = ("name", "theta_offset", "r", "lower", "upper", "torque_max", "motor_inertia", "stand", "link")
-        if i == 0:
-            if isinstance(jt, dict):
-                for k in mdh:
-                    if k in jt:
-                        rd.fail(f"{f}.{k}", "the first joint's gamma, b, alpha and d are the leg's mount",
-                                "remove it here and set it in each [[legs]] entry's mount")
-            jt = rd.table(jt, f, common_req, JOINT_OPTIONAL)
-            g = b = a = d = None
-        else:
-            jt = rd.table(jt, f, common_req + mdh, JOINT_OPTIONAL)
-            g, a = rd.angle(jt["gamma"], f"{f}.gamma"), rd.angle(jt["alpha"], f"{f}.alpha")
-            b, d = rd.quantity(jt["b"], f"{f}.b", "length"), rd.quantity(jt["d"], f"{f}.d", "length")
-        jname = rd.string(jt["name"], f"{f}.name")
-        if jname in names:
-            rd.fail(f"{f}.name", f"duplicate joint name {jname!r}", "give every joint of a leg model a unique name")
-        names.add(jname)
-        lower, upper = rd.angle(jt["lower"], f"{f}.lower"), rd.angle(jt["upper"], f"{f}.upper")
-        if lower.radians >= upper.radians:
-            rd.fail(f"{f}.upper", f"upper limit {jt['upper']} is not above lower limit {jt['lower']}", "make upper > lower")
-        stand = rd.angle(jt["stand"], f"{f}.stand")
-        if not lower.radians <= stand.radians <= upper.radians:
-            rd.fail(f"{f}.stand", f"standing angle {jt['stand']} is outside [{jt['lower']}, {jt['upper']}]", "pick a standing angle within the joint limits")
-        lt = rd.table(jt["link"], f"{f}.link", ("mass", "com", "inertia"))
-        link = Link(rd.quantity(lt["mass"], f"{f}.link.mass", "mass", positive=True), rd.vector(lt["com"], f"{f}.link.com", "length"),
-                    rd.inertia(lt["inertia"], f"{f}.link.inertia"))
-        joints.append(Joint(jname, g, b, a, d, rd.angle(jt["theta_offset"], f"{f}.theta_offset"), rd.quantity(jt["r"], f"{f}.r", "length"),
-                            lower, upper, rd.quantity(jt["torque_max"], f"{f}.torque_max", "torque", positive=True),
-                            rd.quantity(jt["motor_inertia"], f"{f}.motor_inertia", "inertia", nonnegative=True), stand, link,
-                            rd.quantity(jt["velocity_max"], f"{f}.velocity_max", "angular_velocity", positive=True) if "velocity_max" in jt else None,
-                            *(rd.quantity(jt[k], f"{f}.{k}", kind, nonnegative=True) if k in jt else None
-                              for k, kind in (("viscous_friction", "viscous friction"), ("coulomb_friction", "torque")))))
-    ct = rd.table(t["contact"], f"{field}.contact", ("gamma", "b", "alpha", "d", "theta", "r"))
-    cf = f"{field}.contact"
-    contact = MdhRow(rd.angle(ct["gamma"], f"{cf}.gamma"), rd.quantity(ct["b"], f"{cf}.b", "length"), rd.angle(ct["alpha"], f"{cf}.alpha"),
-                     rd.quantity(ct["d"], f"{cf}.d", "length"), rd.angle(ct["theta"], f"{cf}.theta"), rd.quantity(ct["r"], f"{cf}.r", "length"))
-    branches = []
-    for name, meaning in (("ik_knee", "1 (knee up) or -1 (knee down)"), ("ik_hip", "1 (foot in front of the hip axis) or -1")):
-        v = t.get(name, 1)
-        if v == "auto":
-            v = 0
-        elif v not in (1, -1) or isinstance(v, bool):
-            rd.fail(f"{field}.{name}", f"expected +1, -1 or \"auto\", got {v!r}",
-                    f"write {name} = {meaning}, or \"auto\" (the branch of the stand posture)")
-        branches.append(v)
-    return LegModel(key, tuple(joints), contact, branches[0], branches[1])

@@ -65,10 +65,14 @@ def _spec(fn: SymbolicFunction, c_name: str, model: str | None, real: str) -> Ke
                       joints_read=_joints_read(f, fn))
 
 
-def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, precision: str = "double") -> GenerationResult:
+def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, precision: str = "double",
+             robot_regressor: bool = False) -> GenerationResult:
     """Derive and emit every function of ``robot``; returns the rendered files (nothing written).
 
     precision: "double" (default) or "float": the type hx_real, literals and math functions.
+    robot_regressor: also the full robot's base regressor (hx_robot_regressor; for identifying the trunk):
+    a kernel of thousands of operations (3339 on the hexapod) that quintuples hx_kernels.c's compile time,
+    so only on request (hexgen generate --robot-regressor).
     """
     if precision not in ("double", "float"):
         raise ValueError(f"unknown precision {precision!r}: use double or float")
@@ -99,13 +103,15 @@ def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, p
         kernels.append(_spec(rfn, f"hxk_{rfn.name}", None, precision))
         t2 = time.perf_counter()
         t_sym, t_emit = t_sym + t1 - t0, t_emit + t2 - t1
-    t0 = time.perf_counter()
-    progress(f"deriving the full-robot base regressor ({robot.num_legs} legs)")
-    rfn, robot_base = robot_regressor_function(robot)
-    t1 = time.perf_counter()
-    progress(f"emitting the full-robot base regressor ({len(robot_base.base)} base parameters)")
-    kernels.append(_spec(rfn, "hxk_robot_regressor", None, precision))
-    t_sym, t_emit = t_sym + t1 - t0, t_emit + time.perf_counter() - t1
+    robot_base = None
+    if robot_regressor:
+        t0 = time.perf_counter()
+        progress(f"deriving the full-robot base regressor ({robot.num_legs} legs)")
+        rfn, robot_base = robot_regressor_function(robot)
+        t1 = time.perf_counter()
+        progress(f"emitting the full-robot base regressor ({len(robot_base.base)} base parameters)")
+        kernels.append(_spec(rfn, "hxk_robot_regressor", None, precision))
+        t_sym, t_emit = t_sym + t1 - t0, t_emit + time.perf_counter() - t1
     progress("rendering templates")
     files = render_files(template_context(robot, kernels, unsupported, real=precision, base_parameters=bases,
                                           robot_base_parameters=robot_base))
