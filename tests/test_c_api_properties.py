@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
 from hexgen.build.model import build_model
@@ -203,6 +203,7 @@ regressor_values = st.one_of(st.floats(-10, 10), st.sampled_from([0.0, 1e-300, 1
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@example(leg=0, values=[0.0] * 5 + [1e20] + [0.0] * 6, robot_values=[0.0] * 9, spread=0)   # found by a CI run
 @given(leg=st.integers(0, 5), values=st.lists(regressor_values, min_size=12, max_size=12),
        robot_values=st.lists(regressor_values, min_size=9, max_size=9), spread=st.integers(0, 53))
 def test_regressors_ok_means_the_reference_torques(build, leg, values, robot_values, spread):
@@ -220,9 +221,12 @@ def test_regressors_ok_means_the_reference_torques(build, leg, values, robot_val
     if status == HX_OK:
         assert np.all(np.isfinite(Y))
         want = refs[leg].inverse_dynamics(q, qd, qdd, g, np.zeros(3))
-        got = lib.leg_regressor(leg, q, qd, qdd, g).astype(float) @ lib.leg_base_parameters(leg).astype(float)
+        Yb, pi = lib.leg_regressor(leg, q, qd, qdd, g).astype(float), lib.leg_base_parameters(leg).astype(float)
         if np.all(np.isfinite(want)):
-            assert np.abs(got - want).max() <= tol * max(1.0, np.abs(want).max()), (got, want)
+            # round-off relative to the terms summed: at qd = 1e20 a centripetal 1e40 times the NumPy
+            # reference's cos(90 deg) = 6e-17 leaves 1e21 in its torque where the exact zero is right
+            scale = max(1.0, np.abs(want).max(), np.abs(Yb).max() * np.abs(pi).max())
+            assert np.abs(Yb @ pi - want).max() <= tol * scale, (Yb @ pi, want)
     else:
         assert status in (HX_ERR_NONFINITE_INPUT, HX_ERR_NONFINITE_OUTPUT) and np.all(Y == 0)
         assert status == HX_ERR_NONFINITE_OUTPUT or not np.all(np.isfinite(v))
@@ -239,8 +243,9 @@ def test_regressors_ok_means_the_reference_torques(build, leg, values, robot_val
     if status == HX_OK:
         assert np.all(np.isfinite(Y))
         want = np.concatenate(RobotReference(robot).inverse_dynamics(Q, QD, QDD, np.zeros(3 * robot.num_legs), g3, w, dw, a))
-        got = Y.reshape(N + 6, -1).astype(float) @ lib.robot_base_parameters().astype(float)
+        Yr, pi = Y.reshape(N + 6, -1).astype(float), lib.robot_base_parameters().astype(float)
         if np.all(np.isfinite(want)):
-            assert np.abs(got - want).max() <= tol * max(1.0, np.abs(want).max())
+            scale = max(1.0, np.abs(want).max(), np.abs(Yr).max() * np.abs(pi).max())
+            assert np.abs(Yr @ pi - want).max() <= tol * scale
     else:
         assert status in (HX_ERR_NONFINITE_INPUT, HX_ERR_NONFINITE_OUTPUT) and np.all(Y == 0)

@@ -17,14 +17,16 @@ def regressor_context(robot: Robot, by_name: dict, bases: dict, robot_base, real
         kernel = by_name[f"hxk_{m.name}_regressor"]
         index[m.name] = len(models)
         models.append({"name": m.name, "count": len(base.base), "names": [b.name for b in base.base],
-                       "formulas": base.formulas(), "kernel": kernel.c_name, "ops": kernel.ops.total, "base": base})
+                       "formulas": base.formulas(), "kernel": kernel.c_name, "ops": kernel.ops.total, "base": base,
+                       "friction": m.has_friction})
     largest = max((m["count"] for m in models), default=1)
     values = []
     for leg in robot.legs:
         v = models[index[leg.model.name]]["base"].values() if leg.model.name in index else []
         values.append([c_literal(x, real) for x in v] + [c_literal(0.0, real)] * (largest - len(v)))
     out = {"regressor_models": models, "max_base": largest, "regressor_values": values,
-           "regressor_leg_models": [index.get(leg.model.name, 0) for leg in robot.legs], "robot_regressor": None}
+           "regressor_leg_models": [index.get(leg.model.name, 0) for leg in robot.legs], "robot_regressor": None,
+           "friction_models": [m["name"] for m in models if m["friction"]]}
     if robot_base is not None and "hxk_robot_regressor" in by_name:
         kernel = by_name["hxk_robot_regressor"]
         out["robot_regressor"] = {
