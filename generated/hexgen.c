@@ -365,13 +365,13 @@ int hx_leg_kinetic_energy(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd
   hx_real cs[2 * HX_LEG_DOF];
   hx_real *res[1];
   int status;
-  int checked; /* 1 when some input is not below 2^507: the results are then checked */
+  int checked; /* 1 when some input is not below 2^506: the results are then checked */
   in[1] = qd;
   if (T == NULL) return HX_ERR_NULL;
   if ((status = hx_entry_status(leg, q == NULL || qd == NULL)) != HX_OK)
     return hx_fail(T, 1, status);
-  /* inputs below 2^507: the kernel provably stays finite (hexgen.emit.bounds), results unchecked */
-  checked = !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_below(qd, HX_LEG_DOF, HX_RT_POW2_BITS(507)));
+  /* inputs below 2^506: the kernel provably stays finite (hexgen.emit.bounds), results unchecked */
+  checked = !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_below(qd, HX_LEG_DOF, HX_RT_POW2_BITS(506)));
   if (checked && !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF)))
     return hx_fail(T, 1, HX_ERR_NONFINITE_INPUT);
   hx_rt_sincos_span(q, HX_LEG_DOF, 1, 2, cs); /* joints 2..3 only: the kernel reads no other */
@@ -388,13 +388,13 @@ int hx_leg_bias(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_LEG_DO
   hx_real cs[2 * HX_LEG_DOF];
   hx_real *res[1];
   int status;
-  int checked; /* 1 when some input is not below 2^507: the results are then checked */
+  int checked; /* 1 when some input is not below 2^506: the results are then checked */
   in[1] = qd;
   if (h == NULL) return HX_ERR_NULL;
   if ((status = hx_entry_status(leg, q == NULL || qd == NULL || g == NULL)) != HX_OK)
     return hx_fail(h, HX_LEG_DOF, status);
-  /* inputs below 2^507: the kernel provably stays finite (hexgen.emit.bounds), results unchecked */
-  checked = !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_below(qd, HX_LEG_DOF, HX_RT_POW2_BITS(507)) & hx_rt_all_below(g, 3, HX_RT_POW2_BITS(507)));
+  /* inputs below 2^506: the kernel provably stays finite (hexgen.emit.bounds), results unchecked */
+  checked = !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_below(qd, HX_LEG_DOF, HX_RT_POW2_BITS(506)) & hx_rt_all_below(g, 3, HX_RT_POW2_BITS(506)));
   if (checked && !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF) & hx_rt_all_finite(g, 3)))
     return hx_fail(h, HX_LEG_DOF, HX_ERR_NONFINITE_INPUT);
   hx_rt_sincos(q, HX_LEG_DOF, cs); /* one shared sincos per joint */
@@ -414,14 +414,14 @@ int hx_leg_inverse_dynamics(int leg, const hx_real q[HX_LEG_DOF], const hx_real 
   hx_real cs[2 * HX_LEG_DOF];
   hx_real *res[1];
   int status;
-  int checked; /* 1 when some input is not below 2^507: the results are then checked */
+  int checked; /* 1 when some input is not below 2^506: the results are then checked */
   in[1] = qd;
   in[2] = qdd;
   if (tau == NULL) return HX_ERR_NULL;
   if ((status = hx_entry_status(leg, q == NULL || qd == NULL || qdd == NULL || g == NULL || f == NULL)) != HX_OK)
     return hx_fail(tau, HX_LEG_DOF, status);
-  /* inputs below 2^507: the kernel provably stays finite (hexgen.emit.bounds), results unchecked */
-  checked = !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_below(qd, HX_LEG_DOF, HX_RT_POW2_BITS(507)) & hx_rt_all_below(qdd, HX_LEG_DOF, HX_RT_POW2_BITS(507)) & hx_rt_all_below(g, 3, HX_RT_POW2_BITS(507)) & hx_rt_all_below(f, 3, HX_RT_POW2_BITS(507)));
+  /* inputs below 2^506: the kernel provably stays finite (hexgen.emit.bounds), results unchecked */
+  checked = !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_below(qd, HX_LEG_DOF, HX_RT_POW2_BITS(506)) & hx_rt_all_below(qdd, HX_LEG_DOF, HX_RT_POW2_BITS(506)) & hx_rt_all_below(g, 3, HX_RT_POW2_BITS(506)) & hx_rt_all_below(f, 3, HX_RT_POW2_BITS(506)));
   if (checked && !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF) & hx_rt_all_finite(qdd, HX_LEG_DOF) & hx_rt_all_finite(g, 3) & hx_rt_all_finite(f, 3)))
     return hx_fail(tau, HX_LEG_DOF, HX_ERR_NONFINITE_INPUT);
   hx_rt_sincos(q, HX_LEG_DOF, cs); /* one shared sincos per joint */

@@ -21,21 +21,21 @@ extern "C" {
  * leg's mount frame. The public API in hexgen.h checks inputs and rotates frames; call that instead. */
 
 int hxk_paper_leg_fk(const hx_real **arg, hx_real **res);  /* 23 ops */
-int hxk_paper_leg_jacobian(const hx_real **arg, hx_real **res);  /* 42 ops */
-int hxk_paper_leg_jdot_qd(const hx_real **arg, hx_real **res);  /* 84 ops */
-int hxk_paper_leg_mass_matrix(const hx_real **arg, hx_real **res);  /* 31 ops */
-int hxk_paper_leg_kinetic_energy(const hx_real **arg, hx_real **res);  /* 53 ops */
-int hxk_paper_leg_bias(const hx_real **arg, hx_real **res);  /* 117 ops */
-int hxk_paper_leg_inverse_dynamics(const hx_real **arg, hx_real **res);  /* 179 ops */
-int hxk_paper_leg_inverse_dynamics_free(const hx_real **arg, hx_real **res);  /* 137 ops */
-int hxk_paper_leg_forward_dynamics(const hx_real **arg, hx_real **res);  /* 197 ops */
-int hxk_paper_leg_kinematics(const hx_real **arg, hx_real **res);  /* 113 ops */
-int hxk_paper_leg_model(const hx_real **arg, hx_real **res);  /* 227 ops */
-int hxk_paper_leg_ik(const hx_real **arg, hx_real **res);  /* 47 ops */
-int hxk_paper_leg_regressor(const hx_real **arg, hx_real **res);  /* 184 ops */
-int hxk_robot_inverse_dynamics(const hx_real **arg, hx_real **res);  /* 2116 ops */
-int hxk_robot_inverse_dynamics_unloaded(const hx_real **arg, hx_real **res);  /* 1864 ops */
-int hxk_robot_regressor(const hx_real **arg, hx_real **res);  /* 3339 ops */
+int hxk_paper_leg_jacobian(const hx_real **arg, hx_real **res);  /* 38 ops */
+int hxk_paper_leg_jdot_qd(const hx_real **arg, hx_real **res);  /* 76 ops */
+int hxk_paper_leg_mass_matrix(const hx_real **arg, hx_real **res);  /* 23 ops */
+int hxk_paper_leg_kinetic_energy(const hx_real **arg, hx_real **res);  /* 34 ops */
+int hxk_paper_leg_bias(const hx_real **arg, hx_real **res);  /* 97 ops */
+int hxk_paper_leg_inverse_dynamics(const hx_real **arg, hx_real **res);  /* 138 ops */
+int hxk_paper_leg_inverse_dynamics_free(const hx_real **arg, hx_real **res);  /* 112 ops */
+int hxk_paper_leg_forward_dynamics(const hx_real **arg, hx_real **res);  /* 159 ops */
+int hxk_paper_leg_kinematics(const hx_real **arg, hx_real **res);  /* 101 ops */
+int hxk_paper_leg_model(const hx_real **arg, hx_real **res);  /* 188 ops */
+int hxk_paper_leg_ik(const hx_real **arg, hx_real **res);  /* 42 ops */
+int hxk_paper_leg_regressor(const hx_real **arg, hx_real **res);  /* 180 ops */
+int hxk_robot_inverse_dynamics(const hx_real **arg, hx_real **res);  /* 1662 ops */
+int hxk_robot_inverse_dynamics_unloaded(const hx_real **arg, hx_real **res);  /* 1511 ops */
+int hxk_robot_regressor(const hx_real **arg, hx_real **res);  /* 3244 ops */
 
 #ifdef __cplusplus
 }

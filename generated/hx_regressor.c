@@ -10,7 +10,7 @@
 /*
  * Base regressors of robot "hexapod_paper" (hx_regressor.h): input checks, body -> mount frame,
  * one kernel per leg model (hx_kernels.c), the base parameters of the description.
- * Model "paper_leg": 18 base parameters, kernel hxk_paper_leg_regressor (184 ops):
+ * Model "paper_leg": 18 base parameters, kernel hxk_paper_leg_regressor (180 ops):
  *   ZZ1R = ZZ1 + IA1 + YY2 + YY3 + 0.04*M3
  *   MX1 = MX1
  *   MY1R = MY1 + MZ2 + MZ3
@@ -29,7 +29,7 @@
  *   MX3 = MX3
  *   MY3 = MY3
  *   IA3 = IA3
- * Full robot: 154 base parameters, kernel hxk_robot_regressor (3339 ops); the platform's:
+ * Full robot: 154 base parameters, kernel hxk_robot_regressor (3244 ops); the platform's:
  *   XX0R = XX0 + front_left.YY1 + 0.015625*front_left.M1 + 0.018125*front_left.M2 + 0.018125*front_left.M3 + rear_left.YY1 + 0.015625*rear_left.M1 + 0.018125*rear_left.M2 + 0.018125*rear_left.M3 + middle_right.YY1 + 0.015625*middle_right.M1 + 0.018125*middle_right.M2 + 0.018125*middle_right.M3 + front_right.YY1 + 0.015625*front_right.M1 + 0.018125*front_right.M2 + 0.018125*front_right.M3 + rear_right.YY1 + 0.015625*rear_right.M1 + 0.018125*rear_right.M2 + 0.018125*rear_right.M3 + middle_left.YY1 + 0.015625*middle_left.M1 + 0.018125*middle_left.M2 + 0.018125*middle_left.M3
  *   XY0R = XY0 - 0.0375*front_left.M1 - 0.0375*front_left.M2 - 0.0375*front_left.M3 + 0.0375*rear_left.M1 + 0.0375*rear_left.M2 + 0.0375*rear_left.M3 + 0.0375*front_right.M1 + 0.0375*front_right.M2 + 0.0375*front_right.M3 - 0.0375*rear_right.M1 - 0.0375*rear_right.M2 - 0.0375*rear_right.M3
  *   XZ0R = XZ0 - 0.3*front_left.MZ1 + 0.015*front_left.M2 + 0.015*front_left.M3 + 0.3*rear_left.MZ1 - 0.015*rear_left.M2 - 0.015*rear_left.M3 - 0.3*front_right.MZ1 + 0.015*front_right.M2 + 0.015*front_right.M3 + 0.3*rear_right.MZ1 - 0.015*rear_right.M2 - 0.015*rear_right.M3

@@ -66,7 +66,8 @@ def cmd_generate(args) -> int:
     say = _progress(args.quiet)
     robot = load_robot(args.config)
     say(f"loaded {args.config}: {robot.num_legs} legs x {robot.leg_dof} joints")
-    result = generate(robot, say, precision=args.precision, robot_regressor=args.robot_regressor)
+    result = generate(robot, say, precision=args.precision, robot_regressor=args.robot_regressor,
+                      grouped=not args.standard_parameters)
     out = write_tree(result.files, args.output)
     total_ops = sum(k.ops.total for k in result.kernels)
     say(f"wrote {len(result.files)} files to {out} ({len(result.kernels)} kernels, {total_ops} ops in all; "
@@ -199,6 +200,9 @@ def main(argv=None) -> int:
     p.add_argument("--robot-regressor", action="store_true",
                    help="also hx_robot_regressor, the full robot's base regressor for identifying the trunk "
                         "(thousands of operations: compiling it takes seconds)")
+    p.add_argument("--standard-parameters", action="store_true",
+                   help="derive the dynamics from the description's standard inertial parameters instead of "
+                        "the base parameters (same results, more operations: the textbook model)")
     p.add_argument("-q", "--quiet", action="store_true")
     p.set_defaults(func=cmd_generate)
 

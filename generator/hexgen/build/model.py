@@ -13,10 +13,11 @@ from .host import build_host
 
 
 def build_model(robot: Robot, folder: str | Path, precision: str = "double", opt: str = "-O2",
-                robot_regressor: bool = False):
+                robot_regressor: bool = False, grouped: bool = True):
     """folder/generated (the C) and folder/build (libhexgen.a/.so); returns (generated folder, library).
-    robot_regressor: also hx_robot_regressor (emit.generate.generate)."""
+    robot_regressor, grouped: as in emit.generate.generate."""
     folder = Path(folder)
-    gen = write_tree(generate(robot, precision=precision, robot_regressor=robot_regressor).files, folder / "generated")
+    gen = write_tree(generate(robot, precision=precision, robot_regressor=robot_regressor, grouped=grouped).files,
+                     folder / "generated")
     so = build_host(gen, folder / "build", opt=opt)
     return Path(gen), HexgenLibrary(so, Path(gen) / "hexgen.json")

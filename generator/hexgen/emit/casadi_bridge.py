@@ -47,6 +47,8 @@ class _Converter:
             return [e.base]
         if e.is_Mul:
             return [b for b, _ in self._mul_factors(e)]
+        if e.is_Add:   # the monomials; their coefficients are applied per group (see _sum)
+            return [r for _, r in _terms(e)]
         return list(e.args)
 
     @staticmethod
@@ -66,13 +68,18 @@ class _Converter:
         if e.is_Number or isinstance(e, sp.NumberSymbol):
             return ca.SX(float(e))
         if e.is_Add:
-            return self._balanced(kids, lambda a, b: a + b)
+            return self._sum([c for c, _ in _terms(e)], kids)
         if e.is_Mul:
-            num, den = [], []
-            for (_, exp), k in zip(self._mul_factors(e), kids):
+            # the numeric coefficient multiplies last, so that c1*x*y and c2*x*y share x*y
+            num, den, coeff = [], [], ca.SX(1.0)
+            for (base, exp), k in zip(self._mul_factors(e), kids):
+                if base.is_Number and exp == 1:
+                    coeff = k
+                    continue
                 (num if exp > 0 else den).append(_int_power(k, abs(exp)))
             top = self._balanced(num, lambda a, b: a * b) if num else ca.SX(1.0)
-            return top if not den else top / self._balanced(den, lambda a, b: a * b)
+            top = top if not den else top / self._balanced(den, lambda a, b: a * b)
+            return top if float(coeff) == 1.0 else coeff * top
         if e.is_Pow:
             x, p = kids[0], e.exp
             if p.is_Integer:
@@ -88,6 +95,33 @@ class _Converter:
             raise NotImplementedError(f"no CasADi counterpart for {type(e).__name__} in {e}")
         return fn(*kids)
 
+
+    def _sum(self, coeffs, monomials):
+        """sum_k c_k m_k with the terms grouped by |c_k|: c (sum of m_k - sum of m_l) costs one
+        multiplication per distinct coefficient instead of one per term (-0.2 x + 0.2 y = 0.2 (y - x))."""
+        groups: dict = {}
+        constant = ca.SX(0.0)
+        for c, m in zip(coeffs, monomials):
+            if m.is_constant() and float(m) == 1.0:
+                constant = ca.SX(float(c))
+                continue
+            plus, minus = groups.setdefault(abs(float(c)), ([], []))
+            (plus if c > 0 else minus).append(m)
+        parts, negative = [], []
+        for mag, (plus, minus) in groups.items():
+            if plus:
+                value = self._balanced(plus, lambda a, b: a + b)
+                value = value - self._balanced(minus, lambda a, b: a + b) if minus else value
+                parts.append(value if mag == 1.0 else ca.SX(mag) * value)
+            else:
+                value = self._balanced(minus, lambda a, b: a + b)
+                negative.append(value if mag == 1.0 else ca.SX(mag) * value)
+        if float(constant) != 0.0:
+            parts.append(constant)
+        if not parts:
+            return -self._balanced(negative, lambda a, b: a + b)
+        total = self._balanced(parts, lambda a, b: a + b)
+        return total - self._balanced(negative, lambda a, b: a + b) if negative else total
 
     def _levels(self, x) -> int:
         """Operations on the longest path from an input to x (inputs and constants: 0)."""
@@ -115,6 +149,11 @@ class _Converter:
             queue = queue[2:] + [(1 + max(da, db), serial, node)]
             serial += 1
         return queue[0][2]
+
+
+def _terms(e):
+    """A sum's terms as (numeric coefficient, monomial); a constant term is (value, 1)."""
+    return [a.as_coeff_Mul() for a in e.args]
 
 
 def _int_power(x, n: int):

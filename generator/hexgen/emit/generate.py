@@ -9,6 +9,7 @@ from typing import Callable
 from ..description.model import Robot
 from ..symbolic.functions import SymbolicFunction, leg_model_functions, robot_function
 from ..symbolic.ik import supports_analytic_ik
+from ..symbolic.inertias import base_inertias, robot_base_inertias
 from ..symbolic.regressor import base_regressor_function
 from ..symbolic.robot_regressor import robot_regressor_function
 from .bounds import free_input_exponent
@@ -66,13 +67,16 @@ def _spec(fn: SymbolicFunction, c_name: str, model: str | None, real: str) -> Ke
 
 
 def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, precision: str = "double",
-             robot_regressor: bool = False) -> GenerationResult:
+             robot_regressor: bool = False, grouped: bool = True) -> GenerationResult:
     """Derive and emit every function of ``robot``; returns the rendered files (nothing written).
 
     precision: "double" (default) or "float": the type hx_real, literals and math functions.
     robot_regressor: also the full robot's base regressor (hx_robot_regressor; for identifying the trunk):
     a kernel of thousands of operations (3339 on the hexapod) that quintuples hx_kernels.c's compile time,
     so only on request (hexgen generate --robot-regressor).
+    grouped: derive the dynamics kernels from the base parameters (symbolic/inertias.py: the same
+    results from fewer operations); False derives them from the description's standard parameters
+    (hexgen generate --standard-parameters: the textbook model, for comparison).
     """
     if precision not in ("double", "float"):
         raise ValueError(f"unknown precision {precision!r}: use double or float")
@@ -82,7 +86,7 @@ def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, p
     for model in robot.leg_models:
         t0 = time.perf_counter()
         progress(f"deriving leg model '{model.name}' ({model.dof} joints)")
-        fns = leg_model_functions(model)
+        fns = leg_model_functions(model, base_inertias(model) if grouped else None)
         regressor, bases[model.name] = base_regressor_function(model)
         fns.append(regressor)
         t1 = time.perf_counter()
@@ -93,11 +97,12 @@ def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, p
         why = supports_analytic_ik(model)
         if why:
             unsupported.append((model.name, why))
+    robot_inertias = robot_base_inertias(robot) if grouped else None
     for loaded in (True, False):
         what = "full-robot inverse dynamics" + ("" if loaded else ", unloaded feet")
         t0 = time.perf_counter()
         progress(f"deriving {what} ({robot.num_legs} legs)")
-        rfn = robot_function(robot, loaded)
+        rfn = robot_function(robot, loaded, robot_inertias)
         t1 = time.perf_counter()
         progress(f"emitting {what}")
         kernels.append(_spec(rfn, f"hxk_{rfn.name}", None, precision))
@@ -114,5 +119,5 @@ def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, p
         t_sym, t_emit = t_sym + t1 - t0, t_emit + time.perf_counter() - t1
     progress("rendering templates")
     files = render_files(template_context(robot, kernels, unsupported, real=precision, base_parameters=bases,
-                                          robot_base_parameters=robot_base))
+                                          robot_base_parameters=robot_base, grouped=grouped))
     return GenerationResult(files, kernels, t_sym, t_emit)

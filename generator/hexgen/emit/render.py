@@ -119,7 +119,8 @@ def check_identifiers(robot: Robot) -> None:
 
 
 def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: list[tuple[str, str]],
-                     real: str = "double", base_parameters: dict | None = None, robot_base_parameters=None) -> dict:
+                     real: str = "double", base_parameters: dict | None = None, robot_base_parameters=None,
+                     grouped: bool = True) -> dict:
     source = Path(robot.source)
     mounts = _mount_numeric(robot)
     model_index = {m.name: i for i, m in enumerate(robot.leg_models)}
@@ -165,6 +166,7 @@ def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: li
         "robot_kernel_unloaded": next(k for k in kernels if k.kind == "robot_inverse_dynamics_unloaded"),
         "unsupported_ik": unsupported_ik,
         "real": real,
+        "grouped": grouped,
         "real_epsilon": {"double": "2.220446049250313e-16", "float": "1.1920929e-07f"}[real],
     }
 

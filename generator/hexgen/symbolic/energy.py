@@ -12,17 +12,18 @@ import sympy as sp
 
 from ..description.model import LegModel
 from .kinematics import Chain
-from .mdh import exact
-from .newton_euler import first_moment, origin_inertia
+from .inertias import standard_inertias
 from .program import Program, cross, dot
 
 
-def kinetic_energy(prog: Program, model: LegModel, chain: Chain, qd) -> sp.Expr:
+def kinetic_energy(prog: Program, model: LegModel, chain: Chain, qd, inertias=None) -> sp.Expr:
     """E = sum_j 1/2 (w^T K_j w + m_j V^T V + 2 MS_j . (V x w)) + sum_i 1/2 Ia_i qd_i^2 (fixed base).
 
-    K_j is the inertia about the frame origin (Eq. 23), V_j the origin velocity (Eq. 26).
+    K_j is the inertia about the frame origin (Eq. 23), V_j the origin velocity (Eq. 26). inertias: as in
+    symbolic/newton_euler.py's newton_euler.
     """
     n = model.dof
+    inertias = standard_inertias(model) if inertias is None else inertias
     W = sp.zeros(3, n)   # angular velocity columns, base frame is fixed
     U = sp.zeros(3, n)   # origin linear velocity columns
     energy = 0
@@ -34,11 +35,10 @@ def kinetic_energy(prog: Program, model: LegModel, chain: Chain, qd) -> sp.Expr:
         cols_w[j] = cols_w[j] + sp.Matrix([0, 0, 1])
         U, W = sp.Matrix.hstack(*cols_u), sp.Matrix.hstack(*cols_w)
         w, v = W * qd_vec, U * qd_vec
-        link = model.joints[j].link
-        K, ms, m = origin_inertia(link), first_moment(link), exact(link.mass)
+        K, ms, m = inertias[j].inertia, inertias[j].first_moment, inertias[j].mass
         energy += sp.Rational(1, 2) * ((w.T * K * w)[0] + m * dot(v, v) + 2 * dot(ms, cross(v, w)))
-    for i, joint in enumerate(model.joints):
-        energy += sp.Rational(1, 2) * exact(joint.motor_inertia) * qd[i] ** 2
+    for i in range(n):
+        energy += sp.Rational(1, 2) * inertias[i].rotor * qd[i] ** 2
     return energy
 
 
@@ -59,18 +59,23 @@ def mass_matrix_from_energy(energy: sp.Expr, qd) -> sp.Matrix:
 
 
 def ldl_solve(prog: Program, M: sp.Matrix, b: sp.Matrix) -> tuple[sp.Matrix, sp.Matrix]:
-    """Solve M x = b for symmetric positive definite M by LDL^T; returns (x, pivots D)."""
+    """Solve M x = b for symmetric positive definite M by LDL^T; returns (x, pivots D).
+
+    One division per pivot (its reciprocal, then multiplications): a division costs several
+    multiplications' time. Exact zeros of M (e.g. the paper leg's M12 = M13 = 0) stay zeros of L, so
+    a block structure costs nothing."""
     n = M.shape[0]
     L = sp.eye(n)
-    D = [None] * n
+    D, D_inv = [None] * n, [None] * n
     for j in range(n):
         D[j] = prog.let(M[j, j] - sum(L[j, k] ** 2 * D[k] for k in range(j)))
+        D_inv[j] = prog.let(1 / D[j])
         for i in range(j + 1, n):
-            L[i, j] = prog.let((M[i, j] - sum(L[i, k] * L[j, k] * D[k] for k in range(j))) / D[j])
+            L[i, j] = prog.let((M[i, j] - sum(L[i, k] * L[j, k] * D[k] for k in range(j))) * D_inv[j])
     y = [None] * n
     for i in range(n):
         y[i] = prog.let(b[i] - sum(L[i, k] * y[k] for k in range(i)))
     x = [None] * n
     for i in range(n - 1, -1, -1):
-        x[i] = prog.let(y[i] / D[i] - sum(L[k, i] * x[k] for k in range(i + 1, n)))
+        x[i] = prog.let(y[i] * D_inv[i] - sum(L[k, i] * x[k] for k in range(i + 1, n)))
     return sp.Matrix(x), sp.Matrix(D)

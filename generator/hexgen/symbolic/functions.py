@@ -17,7 +17,7 @@ import sympy as sp
 from ..description.model import LegModel, Robot
 from .energy import kinetic_energy, ldl_solve, mass_matrix_from_energy
 from .ik import inverse_kinematics, supports_analytic_ik
-from .kinematics import build_chain, contact_jacobian, contact_position
+from .kinematics import build_chain, contact_jacobian, contact_position, in_last_frame
 from .newton_euler import contact_bias_acceleration, newton_euler
 from .platform import robot_inverse_dynamics
 from .program import Program
@@ -54,8 +54,9 @@ def _port(name, entries, shape, doc) -> Port:
     return Port(name, tuple(entries), shape, doc)
 
 
-def leg_model_functions(model: LegModel) -> list[SymbolicFunction]:
-    """Derive every per-leg kernel of one leg model (mount frame)."""
+def leg_model_functions(model: LegModel, inertias=None) -> list[SymbolicFunction]:
+    """Derive every per-leg kernel of one leg model (mount frame). inertias: the links' parameters the
+    dynamics are derived from (symbolic/inertias.py; the description's standard ones by default)."""
     t0 = time.perf_counter()
     n = model.dof
     cq, sq, qd, qdd, tau = _vec("cq", n), _vec("sq", n), _vec("qd", n), _vec("qdd", n), _vec("tau", n)
@@ -65,19 +66,19 @@ def leg_model_functions(model: LegModel) -> list[SymbolicFunction]:
     p = contact_position(prog, chain)
     J = contact_jacobian(prog, chain, p)
     jdqd = contact_bias_acceleration(prog, chain, qd)
-    energy = kinetic_energy(prog, model, chain, qd)
+    energy = kinetic_energy(prog, model, chain, qd, inertias)
     M = mass_matrix_from_energy(energy, qd).applyfunc(prog.let)
     zero = sp.zeros(3, 1)
     neg_g = -g
-    f_env_last = prog.let_matrix(-(chain.abs_R[-1].T * f))
+    f_env_last = in_last_frame(prog, chain, -f)
     bias = newton_euler(prog, model, chain, qd, [0] * n, base_omega=zero, base_domega=zero, base_accel=neg_g,
-                        f_env_last=zero).tau
+                        f_env_last=zero, inertias=inertias).tau
     inv = newton_euler(prog, model, chain, qd, qdd, base_omega=zero, base_domega=zero, base_accel=neg_g,
-                       f_env_last=f_env_last).tau
+                       f_env_last=f_env_last, inertias=inertias).tau
     inv_free = newton_euler(prog, model, chain, qd, qdd, base_omega=zero, base_domega=zero, base_accel=neg_g,
-                            f_env_last=zero).tau
+                            f_env_last=zero, inertias=inertias).tau
     rhs_free = newton_euler(prog, model, chain, qd, [0] * n, base_omega=zero, base_domega=zero, base_accel=neg_g,
-                            f_env_last=f_env_last).tau        # = H - J^T f
+                            f_env_last=f_env_last, inertias=inertias).tau        # = H - J^T f
     qdd_out, pivots = ldl_solve(prog, M, sp.Matrix(tau) - rhs_free)
     seconds = time.perf_counter() - t0
     defs = prog.definitions
@@ -126,15 +127,16 @@ def robot_symbols(L: int, n: int):
     return (*per_leg, tuple(sp.Matrix(_vec(s, 3)) for s in ("g", "w", "dw", "acc")))
 
 
-def robot_function(robot: Robot, loaded: bool = True) -> SymbolicFunction:
+def robot_function(robot: Robot, loaded: bool = True, inertias=None) -> SymbolicFunction:
     """Full-robot inverse dynamics (paper Eq. 27-28), body frame. loaded=False: every foot unloaded
-    (f = 0, no f input), the form the control step needs for its tau0 and W0."""
+    (f = 0, no f input), the form the control step needs for its tau0 and W0. inertias: as in
+    symbolic/platform.py (the description's standard parameters by default)."""
     t0 = time.perf_counter()
     L, n = robot.num_legs, robot.leg_dof
     cq, sq, qd, qdd, (g, w, dw, acc) = robot_symbols(L, n)
     f = [sp.Matrix(_vec(f"f{j}_", 3)) if loaded else sp.zeros(3, 1) for j in range(L)]
     prog = Program("y")
-    taus, wrench = robot_inverse_dynamics(prog, robot, cq, sq, qd, qdd, f, g, w, dw, acc)
+    taus, wrench = robot_inverse_dynamics(prog, robot, cq, sq, qd, qdd, f, g, w, dw, acc, inertias)
     flat = lambda vs: tuple(x for v in vs for x in v)
     ins = (
         _port("cs", flat(cq) + flat(sq), (2 * L * n, 1), "cos(q) of all joints, leg-major, then sin(q)"),

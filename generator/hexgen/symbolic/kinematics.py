@@ -78,6 +78,14 @@ def contact_jacobian(prog: Program, chain: Chain, p_contact: sp.Matrix) -> sp.Ma
     return sp.Matrix.hstack(*cols)
 
 
+def in_last_frame(prog: Program, chain: Chain, v: sp.Matrix) -> sp.Matrix:
+    """A base-frame vector in the last link frame, one joint's rotation at a time (each a single Rz
+    times a constant rotation, fewer operations than the composed abs_R[-1]^T)."""
+    for R in chain.rel_R:
+        v = prog.let_matrix(R.T * v)
+    return v
+
+
 def transpose_times(m: sp.Matrix, v: sp.Matrix) -> sp.Matrix:
     return m.T * v
 

@@ -14,9 +14,9 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from ..description.model import Link, LegModel
+from ..description.model import LegModel
+from .inertias import standard_inertias
 from .kinematics import Chain
-from .mdh import exact
 from .program import Program, cross, dot
 
 Z = sp.Matrix([0, 0, 1])
@@ -28,18 +28,6 @@ class NewtonEulerResult:
     tau: sp.Matrix
     base_force: sp.Matrix
     base_moment: sp.Matrix
-
-
-def origin_inertia(link: Link) -> sp.Matrix:
-    """Inertia about the frame origin (parallel-axis theorem, paper Eq. 23's k_j)."""
-    m = exact(link.mass)
-    c = sp.Matrix([exact(x) for x in link.com])
-    ic = sp.Matrix([[exact(x) for x in row] for row in link.inertia])
-    return ic + m * ((c.T * c)[0] * sp.eye(3) - c * c.T)
-
-
-def first_moment(link: Link) -> sp.Matrix:
-    return sp.Matrix([exact(link.mass) * exact(x) for x in link.com])
 
 
 def forward_pass(prog: Program, chain: Chain, qd, qdd, *, base_omega, base_domega, base_accel):
@@ -63,20 +51,22 @@ def forward_pass(prog: Program, chain: Chain, qd, qdd, *, base_omega, base_domeg
 
 
 def newton_euler(prog: Program, model: LegModel, chain: Chain, qd, qdd, *, base_omega, base_domega, base_accel,
-                 f_env_last: sp.Matrix, include_rotor: bool = True) -> NewtonEulerResult:
+                 f_env_last: sp.Matrix, include_rotor: bool = True, inertias=None) -> NewtonEulerResult:
     """Joint torques of a leg; base motion as in :func:`forward_pass`.
 
     f_env_last: force the contact point exerts on the environment, in the last link frame.
     Rotor inertias add Ia_i qdd_i to tau_i (gyroscopic rotor terms are neglected, as in the paper).
+    inertias: the links' parameters (symbolic/inertias.py), the description's standard ones by default;
+    the grouped set gives the same tau but not the same base wrench.
     """
     n = model.dof
+    inertias = standard_inertias(model) if inertias is None else inertias
     ws, dws, dvs = forward_pass(prog, chain, qd, qdd, base_omega=base_omega, base_domega=base_domega,
                                 base_accel=base_accel)
     F, N = [], []
     for i in range(n):
         w, dw, dv = ws[i], dws[i], dvs[i]
-        link = model.joints[i].link
-        ms, J, m = first_moment(link), origin_inertia(link), exact(link.mass)
+        J, ms, m = inertias[i].inertia, inertias[i].first_moment, inertias[i].mass
         F.append(prog.let_matrix(m * dv + cross(dw, ms) + cross(w, cross(w, ms))))
         N.append(prog.let_matrix(J * dw + cross(w, J * w) + cross(ms, dv)))
     f = prog.let_matrix(F[-1] + f_env_last)
@@ -90,7 +80,7 @@ def newton_euler(prog: Program, model: LegModel, chain: Chain, qd, qdd, *, base_
         f = prog.let_matrix(F[i] + f_next)
         tau[i] = nm[2]
     if include_rotor:
-        tau = [t + exact(model.joints[i].motor_inertia) * qdd[i] for i, t in enumerate(tau)]
+        tau = [t + inertias[i].rotor * qdd[i] for i, t in enumerate(tau)]
     return NewtonEulerResult(sp.Matrix([prog.let(t) for t in tau]), f, nm)
 
 
@@ -102,5 +92,4 @@ def contact_bias_acceleration(prog: Program, chain: Chain, qd) -> sp.Matrix:
     return prog.let_matrix(chain.abs_R[-1] * (dv + cross(dw, pc) + cross(w, cross(w, pc))))
 
 
-__all__ = ["NewtonEulerResult", "contact_bias_acceleration", "first_moment", "forward_pass", "newton_euler",
-           "origin_inertia", "dot"]
+__all__ = ["NewtonEulerResult", "contact_bias_acceleration", "forward_pass", "newton_euler", "dot"]

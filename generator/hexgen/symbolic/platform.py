@@ -17,32 +17,41 @@ from __future__ import annotations
 import sympy as sp
 
 from ..description.model import Robot
-from .kinematics import build_chain
+from .inertias import LinkInertia
+from .kinematics import build_chain, in_last_frame
 from .mdh import constant_part, exact
 from .newton_euler import newton_euler
 from .program import Program, cross
 
 
-def robot_inverse_dynamics(prog: Program, robot: Robot, cq, sq, qd, qdd, f, g, omega, domega, accel):
+def robot_inverse_dynamics(prog: Program, robot: Robot, cq, sq, qd, qdd, f, g, omega, domega, accel,
+                           inertias=None):
     """cq, sq: per-leg cosines and sines of the joint angles; qd, qdd: per-leg joint symbols;
-    f: per-leg 3-vectors (body frame). Returns (tau list, W)."""
+    f: per-leg 3-vectors (body frame). Returns (tau list, W).
+
+    inertias: (platform, per-leg links) as symbolic/inertias.py's robot_base_inertias gives them (the
+    same tau and W from fewer terms); the description's standard parameters by default."""
+    if inertias is None:
+        body = robot.body
+        I0 = sp.Matrix([[exact(x) for x in row] for row in body.inertia])
+        inertias = (LinkInertia(I0, sp.zeros(3, 1), exact(body.mass), 0), [None] * robot.num_legs)
+    platform, legs = inertias
     force_sum, moment_sum = sp.zeros(3, 1), sp.zeros(3, 1)
     taus = []
     base_accel = prog.let_matrix(accel - g)
     for j, leg in enumerate(robot.legs):
         m = leg.mount
         chain = build_chain(prog, leg.model, cq[j], sq[j], first_constant=constant_part(m.gamma, m.b, m.alpha, m.d))
-        f_env = prog.let_matrix(-(chain.abs_R[-1].T * f[j]))
+        f_env = in_last_frame(prog, chain, -f[j])
         ne = newton_euler(prog, leg.model, chain, qd[j], qdd[j], base_omega=omega, base_domega=domega,
-                          base_accel=base_accel, f_env_last=f_env)
+                          base_accel=base_accel, f_env_last=f_env, inertias=legs[j])
         taus.append(ne.tau)
         R1, o1 = chain.abs_R[0], chain.abs_p[0]
         F_on_body = prog.let_matrix(-(R1 * ne.base_force))
         C_on_body = prog.let_matrix(-(R1 * ne.base_moment))
         force_sum += F_on_body
         moment_sum += C_on_body + cross(o1, F_on_body)
-    m0 = exact(robot.body.mass)
-    I0 = sp.Matrix([[exact(x) for x in row] for row in robot.body.inertia])
-    wrench_force = m0 * (accel - g) - force_sum
-    wrench_moment = I0 * domega + cross(omega, I0 * omega) - moment_sum
+    I0, ms0, m0 = platform.inertia, platform.first_moment, platform.mass   # about the body-frame origin
+    wrench_force = m0 * base_accel + cross(domega, ms0) + cross(omega, cross(omega, ms0)) - force_sum
+    wrench_moment = I0 * domega + cross(omega, I0 * omega) + cross(ms0, base_accel) - moment_sum
     return taus, sp.Matrix.vstack(wrench_force, wrench_moment).applyfunc(prog.let)

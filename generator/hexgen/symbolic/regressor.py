@@ -29,7 +29,8 @@ import sympy as sp
 from ..description.model import LegModel
 from .kinematics import Chain
 from .mdh import exact
-from .newton_euler import first_moment, forward_pass, origin_inertia
+from .inertias import standard_inertias
+from .newton_euler import forward_pass
 from .program import Program, cross
 
 KINDS = ("XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M", "IA")
@@ -49,11 +50,11 @@ class StandardParameter:
 def standard_parameters(model: LegModel) -> list[StandardParameter]:
     """The leg model's standard parameters with the description's values (exact rationals)."""
     out = []
-    for j, joint in enumerate(model.joints):
-        K, ms, m = origin_inertia(joint.link), first_moment(joint.link), exact(joint.link.mass)
-        values = {"MX": ms[0], "MY": ms[1], "MZ": ms[2], "M": m, "IA": exact(joint.motor_inertia)}
+    for j, link in enumerate(standard_inertias(model)):
+        K, ms = link.inertia, link.first_moment
+        values = {"MX": ms[0], "MY": ms[1], "MZ": ms[2], "M": link.mass, "IA": link.rotor}
         values.update({k: K[r, c] for k, (r, c) in _INERTIA_ENTRY.items()})
-        out += [StandardParameter(f"{k}{j + 1}", k, j, sp.nsimplify(values[k])) for k in KINDS]
+        out += [StandardParameter(f"{k}{j + 1}", k, j, sp.sympify(values[k])) for k in KINDS]
     if model.has_friction:
         for kind, field in zip(FRICTION_KINDS, ("viscous_friction", "coulomb_friction")):
             out += [StandardParameter(f"{kind}{j + 1}", kind, j, exact(getattr(jt, field) or 0))

@@ -41,7 +41,7 @@ def robot_standard_parameters(robot: Robot) -> list[StandardParameter]:
     I0 = [[exact(x) for x in row] for row in robot.body.inertia]
     values = {"XX": I0[0][0], "XY": I0[0][1], "XZ": I0[0][2], "YY": I0[1][1], "YZ": I0[1][2], "ZZ": I0[2][2],
               "MX": 0, "MY": 0, "MZ": 0, "M": exact(robot.body.mass)}
-    out = [StandardParameter(f"{k}0", k, -1, sp.nsimplify(values[k])) for k in PLATFORM_KINDS]
+    out = [StandardParameter(f"{k}0", k, -1, sp.sympify(values[k])) for k in PLATFORM_KINDS]
     for leg in robot.legs:
         out += [StandardParameter(f"{leg.name}.{p.name}", p.kind, p.link, p.value) for p in standard_parameters(leg.model)]
     return out
