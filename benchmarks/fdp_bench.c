@@ -1,7 +1,7 @@
 /*
  * fdp_bench.c -- times one force-distribution contender on the instances written by fdp_bench.py.
  *
- *   fdp_bench INSTANCES.bin REPEATS [given-jacobians]
+ *   fdp_bench INSTANCES.bin REPEATS [given-jacobians] [warm-prev | warm-same]
  *
  * The contender is compiled in: the generated hx_fdp_solve (-DBENCH_HEXGEN, double or float; with a
  * third argument the leg Jacobians are passed in instead of computed from q, as the QP given to the
@@ -10,6 +10,13 @@
  * is solved REPEATS times, interleaved (all instances, then again), each call timed on its own with
  * CLOCK_MONOTONIC. Prints one JSON object per problem kind: median/p99/max ns, max error against the
  * reference solution (quadprog, in Python) and failures.
+ *
+ * Warm start (hexgen: hx_fdp_solve_warm; DAQP: its `sense` flags marking the remembered constraints
+ * ACTIVE): before timing, each instance gets the memory of one solve of a source problem -- warm-prev: the
+ * previous instance of the same kind in the set (the gait 7.5 ms earlier; in the stress set a problem
+ * with independent load noise, the pessimistic case), warm-same: the instance itself (a period whose
+ * problem did not change, the best case). The timed call starts from a copy of that memory; "warm_hits"
+ * counts the calls whose remembered active set was the optimum's (first repeat).
  */
 #define _POSIX_C_SOURCE 199309L
 #include <math.h>
@@ -65,11 +72,25 @@ static instance *load(const char *path, int *count) {
   return out;
 }
 
+static int warm_mode;      /* 0 cold, 1 warm-prev, 2 warm-same */
+static int last_hit;       /* the last solve's remembered active set was the optimum's */
+
+/* The source problem of instance i's warm memory, or -1 (none). */
+static int warm_source(const instance *inst, int i) {
+  int k;
+  if (warm_mode == 2) return i;
+  for (k = i - 1; k >= 0; --k) {
+    if (inst[k].kind == inst[i].kind) return k;
+  }
+  return -1;
+}
+
 #ifdef BENCH_HEXGEN
 #include "hx_fdp.h"
 static hx_fdp_workspace ws;
 static int given_jacobians;
-static int solve(const instance *in, double *f_out) {
+static hx_fdp_warm *memory;   /* per instance */
+static int solve_with(const instance *in, double *f_out, hx_fdp_warm *warm) {
   hx_fdp_input fi;
   hx_fdp_output fo;
   hx_real foot[18], q[18], W[6], J[54];
@@ -85,17 +106,36 @@ static int solve(const instance *in, double *f_out) {
   fi.wrench = W;
   fi.mu = (hx_real)in->mu;
   fi.transfer = 1;
-  st = hx_fdp_solve(&fi, &fo, &ws);
+  st = warm ? hx_fdp_solve_warm(&fi, &fo, &ws, warm) : hx_fdp_solve(&fi, &fo, &ws);
   for (k = 0; k < 18; ++k) f_out[k] = fo.f[k];
   return st == HX_OK ? 0 : 1;
 }
-#define CONTENDER_NAME (given_jacobians ? (sizeof(hx_real) == 4 ? "hexgen_float_J" : "hexgen_double_J") \
+static int solve(const instance *inst, int i, double *f_out) {
+  hx_fdp_warm w;
+  int bad;
+  if (!warm_mode) return solve_with(&inst[i], f_out, NULL);
+  w = memory[i];
+  bad = solve_with(&inst[i], f_out, &w);
+  last_hit = w.hits > memory[i].hits;
+  return bad;
+}
+static void prime(const instance *inst, int count) {
+  double f[18];
+  int i;
+  memory = calloc((size_t)count, sizeof *memory);
+  for (i = 0; i < count; ++i) {
+    const int src = warm_source(inst, i);
+    if (src >= 0) (void)solve_with(&inst[src], f, &memory[i]);
+  }
+}
+#define CONTENDER_BASE (given_jacobians ? (sizeof(hx_real) == 4 ? "hexgen_float_J" : "hexgen_double_J") \
                                        : (sizeof(hx_real) == 4 ? "hexgen_float" : "hexgen_double"))
 #endif
 
 #ifdef BENCH_DAQP
 #include "api.h"
-static int solve(const instance *in, double *f_out) {
+static unsigned char *remembered;   /* per instance: MAX_MI flags, the inequalities active at the source's optimum */
+static int solve_with(const instance *in, double *f_out, const unsigned char *guess, unsigned char *active) {
   DAQPProblem qp;
   DAQPSettings settings;
   DAQPResult res;
@@ -112,7 +152,7 @@ static int solve(const instance *in, double *f_out) {
     memcpy(A + (6 + i) * n, in->C + i * n, sizeof(double) * (size_t)n);
     bl[6 + i] = in->d[i];
     bu[6 + i] = 1e30;
-    sense[6 + i] = 0;
+    sense[6 + i] = guess && guess[i] ? 3 : 0; /* ACTIVE | LOWER: start with it in the working set */
   }
   qp.n = n; qp.m = m; qp.ms = 0; qp.H = H; qp.f = f; qp.A = A; qp.bupper = bu; qp.blower = bl; qp.sense = sense;
   daqp_default_settings(&settings);
@@ -120,6 +160,9 @@ static int solve(const instance *in, double *f_out) {
   res.x = x;
   res.lam = lam;
   daqp_quadprog(&res, &qp, &settings);
+  if (active) {
+    for (i = 0; i < in->mi; ++i) active[i] = lam[6 + i] != 0;
+  }
   for (k = 0; k < 18; ++k) f_out[k] = 0;
   for (i = 0; i < 6; ++i) {
     if ((in->mask >> i) & 1) {
@@ -129,14 +172,32 @@ static int solve(const instance *in, double *f_out) {
   }
   return res.exitflag == 1 ? 0 : 1;
 }
-#define CONTENDER_NAME "daqp"
+static int solve(const instance *inst, int i, double *f_out) {
+  unsigned char now[MAX_MI];
+  int bad, k, same = 1;
+  if (!warm_mode) return solve_with(&inst[i], f_out, NULL, NULL);
+  bad = solve_with(&inst[i], f_out, remembered + (size_t)i * MAX_MI, now);
+  for (k = 0; k < inst[i].mi; ++k) same &= now[k] == remembered[(size_t)i * MAX_MI + k];
+  last_hit = same;
+  return bad;
+}
+static void prime(const instance *inst, int count) {
+  double f[18];
+  int i;
+  remembered = calloc((size_t)count * MAX_MI, 1);
+  for (i = 0; i < count; ++i) {
+    const int src = warm_source(inst, i);
+    if (src >= 0) (void)solve_with(&inst[src], f, NULL, remembered + (size_t)i * MAX_MI);
+  }
+}
+#define CONTENDER_BASE "daqp"
 #endif
 
 #ifdef BENCH_QRQP
 #include "qrqp_fdp.h"
 static casadi_int iw_buf[4096];
 static double w_buf[65536];
-static int solve(const instance *in, double *f_out) {
+static int solve_with(const instance *in, double *f_out) {
   const double *arg[12];
   double *res[4];
   double g[MAX_N], A[(6 + MAX_MI) * MAX_N], lba[6 + MAX_MI], uba[6 + MAX_MI], lbx[MAX_N], ubx[MAX_N], x[MAX_N], cost;
@@ -166,7 +227,9 @@ static int solve(const instance *in, double *f_out) {
   }
   return st != 0 || !(fabs(x[0]) < 1e9);
 }
-#define CONTENDER_NAME "casadi_qrqp"
+static int solve(const instance *inst, int i, double *f_out) { return solve_with(&inst[i], f_out); }
+static void prime(const instance *inst, int count) { (void)inst; (void)count; }
+#define CONTENDER_BASE "casadi_qrqp"
 #endif
 
 int main(int argc, char **argv) {
@@ -174,23 +237,35 @@ int main(int argc, char **argv) {
   instance *inst;
   double *times, *errs, f[18];
   int *fails;
-  if (argc != 3 && argc != 4) { fprintf(stderr, "usage: %s INSTANCES.bin REPEATS [given-jacobians]\n", argv[0]); return 2; }
+  int *hit;
+  char name[64];
+  if (argc < 3) { fprintf(stderr, "usage: %s INSTANCES.bin REPEATS [given-jacobians] [warm-prev | warm-same]\n", argv[0]); return 2; }
+  for (i = 3; i < argc; ++i) {
 #ifdef BENCH_HEXGEN
-  given_jacobians = argc == 4;
+    if (strcmp(argv[i], "given-jacobians") == 0) given_jacobians = 1;
 #endif
+    if (strcmp(argv[i], "warm-prev") == 0) warm_mode = 1;
+    if (strcmp(argv[i], "warm-same") == 0) warm_mode = 2;
+  }
+  snprintf(name, sizeof name, "%s%s", CONTENDER_BASE, warm_mode == 1 ? "_warm_prev" : warm_mode == 2 ? "_warm_same" : "");
   inst = load(argv[1], &count);
+  prime(inst, count);
   reps = atoi(argv[2]);
   times = malloc(sizeof(double) * (size_t)(count * reps));
   errs = calloc((size_t)count, sizeof(double));
   fails = calloc((size_t)count, sizeof(int));
+  hit = calloc((size_t)count, sizeof(int));
   for (r = 0; r < reps; ++r) {
     for (i = 0; i < count; ++i) {
       double t0 = now_ns(), t1;
-      int bad = solve(&inst[i], f), k;
+      int bad, k;
+      last_hit = 0;
+      bad = solve(inst, i, f);
       t1 = now_ns();
       times[r * count + i] = t1 - t0;
       if (r == 0) {
         fails[i] = bad;
+        hit[i] = last_hit;
         for (k = 0; k < 18; ++k) {
           double e = fabs(f[k] - inst[i].xref[k]);
           if (e > errs[i]) errs[i] = e;
@@ -201,17 +276,19 @@ int main(int argc, char **argv) {
   for (kind = 3; kind <= 6; kind += 3) {
     double *sel = malloc(sizeof(double) * (size_t)(count * reps)), max_err = 0;
     int ns = 0, nf = 0;
+    long hits = 0;
     for (i = 0; i < count; ++i) {
       if (inst[i].kind != kind) continue;
       for (r = 0; r < reps; ++r) sel[ns++] = times[r * count + i];
       nf += fails[i];
+      hits += hit[i];
       if (!fails[i] && errs[i] > max_err) max_err = errs[i];
     }
     qsort(sel, (size_t)ns, sizeof *sel, cmp);
     printf("{\"contender\": \"%s\", \"problem\": \"%s\", \"median_ns\": %.1f, \"p99_ns\": %.1f, \"max_ns\": %.1f, "
-           "\"max_abs_err\": %.3e, \"failures\": %d, \"instances\": %d, \"repeats\": %d}\n",
-           CONTENDER_NAME, kind == 3 ? "tripod" : "six_feet", sel[ns / 2], sel[(int)(0.99 * (ns - 1))], sel[ns - 1],
-           max_err, nf, ns / reps, reps);
+           "\"max_abs_err\": %.3e, \"failures\": %d, \"instances\": %d, \"repeats\": %d, \"warm_hits\": %ld}\n",
+           name, kind == 3 ? "tripod" : "six_feet", sel[ns / 2], sel[(int)(0.99 * (ns - 1))], sel[ns - 1],
+           max_err, nf, ns / reps, reps, warm_mode ? hits : -1L);
     free(sel);
   }
   return 0;

@@ -12,7 +12,9 @@ Timed in C (-O3 -march=native, each call on its own, interleaved repeats): hexge
 each from joint angles (the whole call: Jacobians, assembly, solve, torques, margins) and with the
 Jacobians given ("_J": like for like, since the outside solvers get the assembled QP), DAQP (its C API,
 daqp_quadprog, from the copy CasADi ships), CasADi qrqp (its C code generation). Timed through Python (call overhead included, say so when comparing): quadprog, OSQP.
-Writes benchmarks/results.json (records with "suite": "fdp") and prints the ratios.
+Warm starts (hx_fdp_solve_warm; DAQP's working-set flags), from the previous instance of the same kind or
+from the instance itself: fdp_bench.c's header. Writes benchmarks/results.json (records with "suite": "fdp")
+and prints the ratios.
 """
 
 from __future__ import annotations
@@ -214,6 +216,9 @@ def main() -> int:
         problems = write_instances(robot, instances, path)
         runs = [(name, exe, []) for name, exe in exes.items()]
         runs += [(name + "_J", exe, ["given-jacobians"]) for name, exe in exes.items() if name.startswith("hexgen")]
+        for mode in ("warm-prev", "warm-same"):   # warm starts (fdp_bench.c's header), hexgen and DAQP alike
+            runs += [("hexgen_double" + m, exes["hexgen_double"], [*extra, mode]) for m, extra in (("", []), ("_J", ["given-jacobians"]))]
+            runs += [("daqp", exes["daqp"], [mode])]
         for name, exe, extra in runs:
             print(f"timing {name} on the {family} set ...", file=sys.stderr)
             proc = subprocess.run([str(exe), str(path), str(args.repeats), *extra], capture_output=True, text=True, check=True)
@@ -223,13 +228,14 @@ def main() -> int:
     for r in records:
         r["precision"] = "float" if r["contender"].startswith("hexgen_float") else "double"
     out = merge("fdp", records)
-    print(f"{'set':<7} {'contender':<18} {'problem':<9} {'median us':>10} {'p99 us':>8} {'max us':>8} {'max err N':>10} "
-          f"{'fail':>5} {'n':>5} {'median / hexgen':>16}")
+    print(f"{'set':<7} {'contender':<26} {'problem':<9} {'median us':>10} {'p99 us':>8} {'max us':>8} {'max err N':>10} "
+          f"{'fail':>5} {'n':>5} {'median / hexgen':>16} {'warm hits':>9}")
     base = {(r["family"], r["problem"]): r["median_ns"] for r in records if r["contender"] == "hexgen_double"}
     for r in records:
-        print(f"{r['family']:<7} {r['contender']:<18} {r['problem']:<9} {r['median_ns'] / 1e3:>10.2f} {r['p99_ns'] / 1e3:>8.2f} "
+        print(f"{r['family']:<7} {r['contender']:<26} {r['problem']:<9} {r['median_ns'] / 1e3:>10.2f} {r['p99_ns'] / 1e3:>8.2f} "
               f"{r['max_ns'] / 1e3:>8.2f} {r['max_abs_err']:>10.1e} {r['failures']:>5} {r['instances']:>5} "
-              f"{r['median_ns'] / base[(r['family'], r['problem'])]:>15.1f}x")
+              f"{r['median_ns'] / base[(r['family'], r['problem'])]:>15.1f}x "
+              f"{(str(r['warm_hits']) if r.get('warm_hits', -1) >= 0 else ''):>9}")
     print(f"wrote {out}")
     return 0
 

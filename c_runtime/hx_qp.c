@@ -307,6 +307,108 @@ static int most_violated(const hx_qp_problem *p, const hx_qp_work *w, const hx_r
 
 unsigned long hx_qp_work_bytes(void) { return (unsigned long)sizeof(hx_qp_work); }
 
+/* Dense normal of constraint k (equality k < me, else inequality k - me) into row of n. */
+static void dense_normal(const hx_qp_problem *p, int k, hx_real *row) {
+  int i;
+  if (k < p->me || p->C3 == NULL) {
+    const hx_real *src = k < p->me ? p->E + k * p->n : p->C + (k - p->me) * p->n;
+    for (i = 0; i < p->n; ++i) row[i] = src[i];
+  } else {
+    const hx_real *c = p->C3 + 3 * (k - p->me);
+    const int col = p->Ccol[k - p->me];
+    for (i = 0; i < p->n; ++i) row[i] = 0;
+    for (i = 0; i < 3; ++i) row[col + i] = c[i];
+  }
+}
+
+/*
+ * Identity Hessian, warm start: the least-distance point of the equalities together with the guessed
+ * inequalities held as equalities, x = x0 + N^T (N N^T)^-1 (b - N x0), multipliers u = (N N^T)^-1 (b - N x0).
+ * It is THE optimum exactly when the KKT conditions hold: every guessed multiplier >= 0 and every other
+ * inequality satisfied (within tol); the strictly convex problem has one minimiser, the one the cold
+ * solve finds. Returns 1 with x, y set when they hold; 0 otherwise (dependent rows, a negative
+ * multiplier, a violated inequality, a bad guess index), and the caller solves cold. Uses w->J (the
+ * rows) and w->R (the Gram factor), which a cold solve initialises afresh.
+ */
+static int warm_point(const hx_qp_problem *p, hx_qp_work *w, const int *guess, int n_guess, hx_real *x, hx_real *y) {
+  const int n = p->n, me = p->me, m = me + n_guess;
+  hx_real *N = w->J, *L = w->R, *u = w->u;
+  int i, j, k;
+  if (p->H != NULL || m > n) return 0;
+  for (i = 0; i < p->mi; ++i) w->added[me + i] = 0;
+  for (k = 0; k < m; ++k) {
+    const int row = k < me ? k : me + guess[k - me];
+    if (k >= me && (guess[k - me] < 0 || guess[k - me] >= p->mi || w->added[row])) return 0;
+    if (k >= me) w->added[row] = 1;
+    dense_normal(p, row, N + k * n);
+  }
+  for (i = 0; i < n; ++i) x[i] = p->c ? -p->c[i] : 0;
+  /* Cholesky of the Gram matrix N N^T (m x m, in L with stride n) and u = (N N^T)^-1 (b - N x0) */
+  for (j = 0; j < m; ++j) {
+    for (i = j; i < m; ++i) {
+      hx_real t = dot(N + i * n, N + j * n, n);
+      const hx_real gjj = t;
+      for (k = 0; k < j; ++k) t -= L[i * n + k] * L[j * n + k];
+      if (i == j) {
+        if (!(t > HX_QP_DEPENDENT * gjj)) return 0;   /* dependent rows: the cold path handles them */
+        L[j * n + j] = hx_sqrt(t);
+      } else {
+        L[i * n + j] = t / L[j * n + j];
+      }
+    }
+  }
+  for (i = 0; i < m; ++i) {
+    const int row = i < me ? i : me + guess[i - me];
+    hx_real s = (row < me ? p->e[row] : p->d[row - me]) - dot(N + i * n, x, n);
+    for (k = 0; k < i; ++k) s -= L[i * n + k] * u[k];
+    u[i] = s / L[i * n + i];
+  }
+  for (i = m - 1; i >= 0; --i) {
+    hx_real s = u[i];
+    for (k = i + 1; k < m; ++k) s -= L[k * n + i] * u[k];
+    u[i] = s / L[i * n + i];
+  }
+  for (k = me; k < m; ++k) {
+    if (!(u[k] >= 0)) return 0;     /* a guessed constraint pulls: not the optimum's active set */
+  }
+  for (k = 0; k < m; ++k) {
+    const hx_real *nk = N + k * n;
+    for (i = 0; i < n; ++i) x[i] += nk[i] * u[k];
+  }
+  for (i = 0; i < n; ++i) {
+    if (!(x[i] - x[i] == 0)) return 0;   /* Inf or NaN from overflow */
+  }
+  if (most_violated(p, w, x) >= 0) return 0;
+  for (i = 0; i < me + p->mi; ++i) y[i] = 0;
+  for (k = 0; k < m; ++k) y[k < me ? k : me + guess[k - me]] = u[k];
+  return 1;
+}
+
+int hx_qp_solve_warm(const hx_qp_problem *p, hx_qp_work *w, const int *guess, int n_guess, hx_real *x, hx_real *y,
+                     int *iterations, int *warm) {
+  int ok = 0, status;
+  *warm = 0;
+  if (guess != NULL && n_guess > 0 && p->me > 0 && p->n > 0 && p->n <= HX_QP_MAX_N && p->me + p->mi <= HX_QP_MAX_M) {
+    ok = warm_point(p, w, guess, n_guess, x, y);
+  }
+  if (ok) {
+    *warm = 1;
+    *iterations = p->me + n_guess;
+    return HX_QP_OK;
+  }
+  status = hx_qp_solve(p, w, x, y, iterations);
+  if (status == HX_QP_OK && n_guess == 0) {
+    /* no remembered row: the guess held if the optimum has no active inequality either (hx_qp_solve's
+     * first step is then the same equality point) */
+    int k;
+    *warm = 1;
+    for (k = 0; k < p->mi; ++k) {
+      if (y[p->me + k] > 0) *warm = 0;
+    }
+  }
+  return status;
+}
+
 int hx_qp_solve(const hx_qp_problem *p, hx_qp_work *w, hx_real *x, hx_real *y, int *iterations) {
   int n = p->n, m = p->me + p->mi, q = 0, iter = 0, i, k;
   *iterations = 0;

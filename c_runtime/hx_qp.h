@@ -66,6 +66,21 @@ unsigned long hx_qp_work_bytes(void);
 
 int hx_qp_solve(const hx_qp_problem *p, hx_qp_work *w, hx_real *x, hx_real *y, int *iterations);
 
+/*
+ * Warm start for a sequence of similar problems (a controller's force distribution, period after
+ * period): guess[0..n_guess-1] are the inequalities (0-based among the inequalities) expected active,
+ * e.g. those with y > 0 last time. With H = NULL and me > 0, the least-distance point of the equalities
+ * and the guessed rows is computed from their Gram matrix and accepted only if it satisfies the
+ * optimality conditions (guessed multipliers >= 0, every other inequality within tol): then it is the
+ * problem's one minimiser, *warm = 1 and *iterations = me + n_guess. Otherwise (or with no guess, a
+ * general H, or me = 0) it returns hx_qp_solve's result for the same problem, the cold solve being the
+ * fallback: a wrong guess costs time (one small factorisation) and never accuracy. *warm = 1 when the
+ * guess was the optimum's active set (with no guess: when the optimum has no active inequality, which
+ * hx_qp_solve's first step finds as directly), else 0.
+ */
+int hx_qp_solve_warm(const hx_qp_problem *p, hx_qp_work *w, const int *guess, int n_guess, hx_real *x, hx_real *y,
+                     int *iterations, int *warm);
+
 #ifdef __cplusplus
 }
 #endif

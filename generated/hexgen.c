@@ -430,7 +430,7 @@ int hx_leg_inverse_dynamics(int leg, const hx_real q[HX_LEG_DOF], const hx_real 
   in[3] = gm;
   res[0] = tau;
   /* an unloaded foot (a swing leg, or no contact force given) takes the kernel without the foot-force
-   * terms: the same torques with ~40 operations fewer (REPORT.md) */
+   * terms: the same torques with fewer operations (REPORT.md has both counts) */
   if (hx_rt_all_zero(f, 3)) {
     (void)hx_kernel_inverse_dynamics_free(hx_mounts[leg].model, in, res);
   } else {

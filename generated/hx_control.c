@@ -152,7 +152,8 @@ static int hx_control_fail(hx_control_output *out, int status) {
   return status;
 }
 
-int hx_control_step(const hx_control_input *in, hx_control_output *out, hx_control_workspace *ws) {
+static int hx_control_step_any(const hx_control_input *in, hx_control_output *out, hx_control_workspace *ws,
+                               hx_fdp_warm *warm) {
   const hx_real *tau_max = NULL;
   hx_real W0[6];
   hx_fdp_input fdp;
@@ -216,7 +217,8 @@ int hx_control_step(const hx_control_input *in, hx_control_output *out, hx_contr
     fdp.weights = NULL;
     fdp.sides = in->sides;
     fdp.f_min = in->f_min;
-    out->fdp_status = hx_fdp_solve(&fdp, &ws->fdp, &ws->fdp_work);
+    out->fdp_status = warm ? hx_fdp_solve_warm(&fdp, &ws->fdp, &ws->fdp_work, warm)
+                           : hx_fdp_solve(&fdp, &ws->fdp, &ws->fdp_work);
     if (out->fdp_status == HX_ERR_BAD_PARAMETER || out->fdp_status == HX_ERR_NULL ||
         out->fdp_status == HX_ERR_NONFINITE_INPUT || out->fdp_status == HX_ERR_NONFINITE_OUTPUT)
       return hx_control_fail(out, out->fdp_status);
@@ -253,6 +255,17 @@ int hx_control_step(const hx_control_input *in, hx_control_output *out, hx_contr
   if (!hx_rt_all_finite((const hx_real *)out, (int)(offsetof(hx_control_output, saturated_mask) / sizeof(hx_real))))
     return hx_control_fail(out, HX_ERR_NONFINITE_OUTPUT);
   return first;
+}
+
+int hx_control_step(const hx_control_input *in, hx_control_output *out, hx_control_workspace *ws) {
+  return hx_control_step_any(in, out, ws, NULL);
+}
+
+int hx_control_step_warm(const hx_control_input *in, hx_control_output *out, hx_control_workspace *ws,
+                         hx_fdp_warm *warm) {
+  if (out == NULL) return HX_ERR_NULL;
+  if (warm == NULL) return hx_control_fail(out, HX_ERR_NULL);
+  return hx_control_step_any(in, out, ws, warm);
 }
 
 unsigned long hx_control_workspace_bytes(void) { return (unsigned long)sizeof(hx_control_workspace); }

@@ -119,6 +119,12 @@ typedef struct {
  */
 int hx_control_step(const hx_control_input *in, hx_control_output *out, hx_control_workspace *ws);
 
+/* hx_control_step with its force distribution warm-started from `warm` (hx_fdp_solve_warm; zero it before
+ * the first period, pass the same one every period): the same outputs and return codes, faster when the
+ * active constraints carry over from the last period; HX_ERR_NULL (outputs zeroed) for warm == NULL. */
+int hx_control_step_warm(const hx_control_input *in, hx_control_output *out, hx_control_workspace *ws,
+                         hx_fdp_warm *warm);
+
 /* sizeof(hx_control_workspace), for callers that cannot see the struct (e.g. the ctypes harness). */
 unsigned long hx_control_workspace_bytes(void);
 

@@ -216,8 +216,25 @@ static int hx_fdp_fail(hx_fdp_output *out, int status) {
 
 unsigned long hx_fdp_workspace_bytes(void) { return (unsigned long)sizeof(hx_fdp_workspace); }
 
-int hx_fdp_solve(const hx_fdp_input *in, hx_fdp_output *out, hx_fdp_workspace *ws) {
-  int free_feet[HX_NUM_LEGS], nfree = 0, j, k, r, i, n, mi, status, qp_status, iterations = 0, sides, unit;
+/* The problem's row structure (which rows exist, in which order): what a warm-start guess is valid for. */
+static unsigned hx_fdp_warm_key(const hx_fdp_input *in, int sides) {
+  return 1u | ((in->contact_mask & ~in->fixed_mask) << 1) | ((unsigned)sides << (HX_NUM_LEGS + 1)) |
+         ((unsigned)(in->objective == HX_FDP_OBJECTIVE_TORQUE) << (HX_NUM_LEGS + 5));
+}
+
+/* Remember the inequality rows active at the optimum (multiplier > 0) for the next call. */
+static void hx_fdp_warm_record(hx_fdp_warm *warm, unsigned key, const hx_real *y_ineq, int mi) {
+  int i;
+  warm->key = key;
+  warm->count = 0;
+  for (i = 0; i < mi; ++i) {
+    if (y_ineq[i] > 0) warm->rows[warm->count++] = i;
+  }
+}
+
+static int hx_fdp_solve_any(const hx_fdp_input *in, hx_fdp_output *out, hx_fdp_workspace *ws, hx_fdp_warm *warm) {
+  int free_feet[HX_NUM_LEGS], nfree = 0, j, k, r, i, n, mi, status, qp_status, iterations = 0, sides, unit, hit = 0;
+  unsigned key;
   const hx_real *tau_max;
   hx_real tol, fixed_sum[6];
   hx_qp_problem qp;
@@ -366,7 +383,24 @@ int hx_fdp_solve(const hx_fdp_input *in, hx_fdp_output *out, hx_fdp_workspace *w
   qp.d = ws->d;
   qp.max_iter = 4 * (6 + mi) + 16;
   qp.tol = tol;
-  qp_status = hx_qp_solve(&qp, &ws->qp, ws->x, ws->y, &iterations);
+  key = hx_fdp_warm_key(in, sides);
+  if (warm != NULL && warm->key == key) {
+    qp_status = hx_qp_solve_warm(&qp, &ws->qp, warm->rows, warm->count, ws->x, ws->y, &iterations, &hit);
+  } else {
+    qp_status = hx_qp_solve(&qp, &ws->qp, ws->x, ws->y, &iterations);
+  }
+  if (warm != NULL) {
+    if (hit) {
+      ++warm->hits;
+    } else {
+      ++warm->misses;
+    }
+    if (qp_status == HX_QP_OK) {
+      hx_fdp_warm_record(warm, key, ws->y + 6, mi);
+    } else {
+      warm->key = 0;   /* nothing to start from next time */
+    }
+  }
   status = HX_OK;
   if (qp_status == HX_QP_INFEASIBLE) {
     /* fallback: move the equilibrium into the objective, I + rho E^T E and c = -rho E^T e */
@@ -446,4 +480,18 @@ int hx_fdp_solve(const hx_fdp_input *in, hx_fdp_output *out, hx_fdp_workspace *w
 #endif
   if (status != HX_OK && !hx_fdp_outputs_finite(out)) return hx_fdp_fail(out, HX_ERR_NONFINITE_OUTPUT);
   return status;
+}
+
+int hx_fdp_solve(const hx_fdp_input *in, hx_fdp_output *out, hx_fdp_workspace *ws) {
+  return hx_fdp_solve_any(in, out, ws, NULL);
+}
+
+unsigned long hx_fdp_warm_bytes(void) { return (unsigned long)sizeof(hx_fdp_warm); }
+
+int hx_fdp_solve_warm(const hx_fdp_input *in, hx_fdp_output *out, hx_fdp_workspace *ws, hx_fdp_warm *warm) {
+  if (warm == NULL) {
+    if (out != NULL) hx_fdp_fail(out, HX_OK);
+    return HX_ERR_NULL;
+  }
+  return hx_fdp_solve_any(in, out, ws, warm);
 }

@@ -110,6 +110,31 @@ typedef struct {
  */
 int hx_fdp_solve(const hx_fdp_input *in, hx_fdp_output *out, hx_fdp_workspace *ws);
 
+/* What hx_fdp_solve_warm carries from one call to the next: zero it (e.g. = {0}) before the first call,
+ * then pass the same one every period. One per problem sequence (not shared between threads). */
+typedef struct {
+  unsigned key;              /* the row structure the rows below belong to (supporting free feet, sides,
+                              * objective); 0: nothing remembered */
+  int count;                 /* inequality rows active at the last optimum */
+  int rows[HX_QP_MAX_M];
+  long hits, misses;         /* calls the remembered rows solved / calls solved cold (statistics only) */
+} hx_fdp_warm;
+
+/*
+ * hx_fdp_solve, warm-started: a controller calls this every period with nearly the same problem, whose
+ * optimum then has the same active constraints as last time. When `warm` remembers rows for this
+ * problem's structure (same supporting feet not fixed, sides and objective), the QP first tries the
+ * point where exactly those constraints hold (one factorisation of a small Gram matrix) and keeps it
+ * only if it passes the optimality conditions (multipliers >= 0, every other constraint satisfied);
+ * otherwise it solves cold as hx_fdp_solve does. The strictly convex QP has one minimiser, so the
+ * result is the cold one to round-off, and it goes through the same HX_OK check. Returns exactly what
+ * hx_fdp_solve returns, or HX_ERR_NULL for warm == NULL (outputs zeroed); updates `warm` for the next call.
+ */
+int hx_fdp_solve_warm(const hx_fdp_input *in, hx_fdp_output *out, hx_fdp_workspace *ws, hx_fdp_warm *warm);
+
+/* sizeof(hx_fdp_warm), for callers that cannot see the struct (e.g. the ctypes harness). */
+unsigned long hx_fdp_warm_bytes(void);
+
 /* The description's torque limits (N*m, leg-major): what tau_max = NULL stands for. */
 extern const hx_real hx_fdp_default_tau_max[HX_NUM_JOINTS];
 

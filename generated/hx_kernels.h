@@ -23,18 +23,18 @@ extern "C" {
 int hxk_paper_leg_fk(const hx_real **arg, hx_real **res);  /* 23 ops */
 int hxk_paper_leg_jacobian(const hx_real **arg, hx_real **res);  /* 38 ops */
 int hxk_paper_leg_jdot_qd(const hx_real **arg, hx_real **res);  /* 76 ops */
-int hxk_paper_leg_mass_matrix(const hx_real **arg, hx_real **res);  /* 23 ops */
+int hxk_paper_leg_mass_matrix(const hx_real **arg, hx_real **res);  /* 19 ops */
 int hxk_paper_leg_kinetic_energy(const hx_real **arg, hx_real **res);  /* 34 ops */
-int hxk_paper_leg_bias(const hx_real **arg, hx_real **res);  /* 97 ops */
-int hxk_paper_leg_inverse_dynamics(const hx_real **arg, hx_real **res);  /* 138 ops */
-int hxk_paper_leg_inverse_dynamics_free(const hx_real **arg, hx_real **res);  /* 112 ops */
-int hxk_paper_leg_forward_dynamics(const hx_real **arg, hx_real **res);  /* 159 ops */
+int hxk_paper_leg_bias(const hx_real **arg, hx_real **res);  /* 93 ops */
+int hxk_paper_leg_inverse_dynamics(const hx_real **arg, hx_real **res);  /* 134 ops */
+int hxk_paper_leg_inverse_dynamics_free(const hx_real **arg, hx_real **res);  /* 108 ops */
+int hxk_paper_leg_forward_dynamics(const hx_real **arg, hx_real **res);  /* 151 ops */
 int hxk_paper_leg_kinematics(const hx_real **arg, hx_real **res);  /* 101 ops */
-int hxk_paper_leg_model(const hx_real **arg, hx_real **res);  /* 188 ops */
+int hxk_paper_leg_model(const hx_real **arg, hx_real **res);  /* 180 ops */
 int hxk_paper_leg_ik(const hx_real **arg, hx_real **res);  /* 42 ops */
 int hxk_paper_leg_regressor(const hx_real **arg, hx_real **res);  /* 180 ops */
-int hxk_robot_inverse_dynamics(const hx_real **arg, hx_real **res);  /* 1662 ops */
-int hxk_robot_inverse_dynamics_unloaded(const hx_real **arg, hx_real **res);  /* 1511 ops */
+int hxk_robot_inverse_dynamics(const hx_real **arg, hx_real **res);  /* 1616 ops */
+int hxk_robot_inverse_dynamics_unloaded(const hx_real **arg, hx_real **res);  /* 1465 ops */
 int hxk_robot_regressor(const hx_real **arg, hx_real **res);  /* 3244 ops */
 
 #ifdef __cplusplus

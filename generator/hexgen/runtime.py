@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from .runtime_regressor import RegressorCalls
+from .runtime_warm import FdpWarmStart
 
 class HexgenStatusError(RuntimeError):
     def __init__(self, function: str, status: int, message: str):
@@ -142,6 +143,11 @@ class HexgenLibrary(RegressorCalls):
             fn.restype = ctypes.c_int
             fn.argtypes = ([ctypes.c_int] if has_leg else []) + [self._ptr] * (len(ins) + len(outs))
 
+    def fdp_warm_start(self) -> FdpWarmStart:
+        """A zeroed hx_fdp_warm for fdp_solve(warm=...) / control_step(warm=...)."""
+        L, n = self.num_legs, self.leg_dof
+        return FdpWarmStart(self._lib, 6 + L * (8 + 1 + 2 * n))   # HX_QP_MAX_M with HX_FDP_MAX_SIDES = 8
+
     def status_string(self, status: int) -> str:
         return self._lib.hx_status_string(status).decode()
 
@@ -244,9 +250,10 @@ class HexgenLibrary(RegressorCalls):
     def control_step(self, q, qd, x_d, xd_d, xdd_d, gravity, kp, kv, contact, mu, *, omega=(0, 0, 0),
                      domega=(0, 0, 0), accel=(0, 0, 0), wrench_ext=None, fixed=(), transfer=1.0, f_prev=None,
                      tau_max=None, sides=0, f_min=0.0, damping=0.0, platform_servo=True, q_posture=None,
-                     posture_kp=0.0, posture_kv=0.0) -> ControlResult:
+                     posture_kp=0.0, posture_kv=0.0, warm=None) -> ControlResult:
         """hx_control_step (hx_control.h). ``contact``/``fixed``: leg indices or int masks; kp, kv scalars or
-        one per foot axis. Returns a ControlResult whatever the status."""
+        one per foot axis; warm: a fdp_warm_start() (hx_control_step_warm). Returns a ControlResult whatever
+        the status."""
         L, N = self.num_legs, self.num_joints
 
         def mask(v):
@@ -264,12 +271,16 @@ class HexgenLibrary(RegressorCalls):
                                   ptr["tau_max"], int(sides), float(f_min), float(damping), int(platform_servo),
                                   ptr["q_posture"], float(posture_kp), float(posture_kv))
         out = self._control_output()
-        status = self._lib.hx_control_step(ctypes.byref(inp), ctypes.byref(out), self._control_work)
+        status = (self._lib.hx_control_step_warm(ctypes.byref(inp), ctypes.byref(out), self._control_work,
+                                                 ctypes.byref(warm.state)) if warm is not None else
+                  self._lib.hx_control_step(ctypes.byref(inp), ctypes.byref(out), self._control_work))
         return ControlResult(status, out)
 
     def fdp_solve(self, contact, foot, q, wrench, mu, *, fixed=(), transfer=1.0, f_prev=None, tau_max=None,
-                  tau_offset=None, objective="force", weights=None, sides=0, f_min=0.0, jacobians=None) -> FdpResult:
-        """Force distribution (hx_fdp.h). ``contact``/``fixed``: iterables of leg indices (or int masks).
+                  tau_offset=None, objective="force", weights=None, sides=0, f_min=0.0, jacobians=None,
+                  warm=None) -> FdpResult:
+        """Force distribution (hx_fdp.h). ``contact``/``fixed``: iterables of leg indices (or int masks);
+        warm: a fdp_warm_start() carried from call to call (hx_fdp_solve_warm).
 
         Returns an FdpResult whatever the status (outputs are as the C leaves them: zeros on error,
         the fallback on HX_ERR_INFEASIBLE).
@@ -289,6 +300,8 @@ class HexgenLibrary(RegressorCalls):
                               OBJECTIVES.get(objective, objective) if isinstance(objective, str) else int(objective),
                               ptr["weights"], int(sides), float(f_min))
         out = self._fdp_output()
-        status = self._lib.hx_fdp_solve(ctypes.byref(inp), ctypes.byref(out), self._fdp_work)
+        status = (self._lib.hx_fdp_solve_warm(ctypes.byref(inp), ctypes.byref(out), self._fdp_work,
+                                              ctypes.byref(warm.state)) if warm is not None else
+                  self._lib.hx_fdp_solve(ctypes.byref(inp), ctypes.byref(out), self._fdp_work))
         return FdpResult(status, np.array(out.f).reshape(L, 3), np.array(out.tau), np.array(out.cone_margin),
                          out.objective, out.residual, out.iterations)
