@@ -39,6 +39,10 @@ extern "C" {
 #define PCG(name) void pcg_##name(const double *x, double *y); void pcg_sc_##name(const double *x, double *y);
 PCG(leg_rnea) PCG(leg_crba_world) PCG(leg_crba_local) PCG(leg_aba_world) PCG(leg_aba_local) PCG(robot_rnea)
 #undef PCG
+// Pinocchio<casadi::SX> through CasADi's C (pinocchio_casadi_gen.cpp, pinocchio_casadi.py)
+#define PCAS(name) void pcas_##name(const double *x, double *y);
+PCAS(leg_rnea) PCAS(leg_crba_world) PCAS(leg_crba_local) PCAS(leg_aba_world) PCAS(leg_aba_local) PCAS(robot_rnea)
+#undef PCAS
 }
 
 namespace {
@@ -245,7 +249,7 @@ int main(int argc, char **argv) {
                                  for (int k = 0; k < kJ; ++k) m = std::max(m, std::fabs(drob.tau[6 + perm[k]] - robots[i].tau[k]));
                                  return m; }));
 
-  // ---- Pinocchio's generated code (CppADCodeGen): inputs laid out before timing, as a user would hold them ----
+  // ---- Pinocchio's generated code (CppADCodeGen; CasADi): inputs laid out before timing, as a user would hold them ----
   std::vector<double> xid(nleg * 3 * kDof), xfd(nleg * 3 * kDof);
   for (int i = 0; i < nleg; ++i)
     for (int k = 0; k < kDof; ++k) {
@@ -270,7 +274,9 @@ int main(int argc, char **argv) {
       {"pinocchio_cg", pcg_leg_rnea, pcg_leg_crba_world, pcg_leg_aba_world, pcg_robot_rnea},
       {"pinocchio_cg_local", nullptr, pcg_leg_crba_local, pcg_leg_aba_local, nullptr},
       {"pinocchio_cg_sincos", pcg_sc_leg_rnea, pcg_sc_leg_crba_world, pcg_sc_leg_aba_world, pcg_sc_robot_rnea},
-      {"pinocchio_cg_local_sincos", nullptr, pcg_sc_leg_crba_local, pcg_sc_leg_aba_local, nullptr}};
+      {"pinocchio_cg_local_sincos", nullptr, pcg_sc_leg_crba_local, pcg_sc_leg_aba_local, nullptr},
+      {"pinocchio_casadi", pcas_leg_rnea, pcas_leg_crba_world, pcas_leg_aba_world, pcas_robot_rnea},
+      {"pinocchio_casadi_local", nullptr, pcas_leg_crba_local, pcas_leg_aba_local, nullptr}};
   for (const Variant &var : variants) {
     const Kernel id = var.id, m = var.m, fd = var.fd, rob = var.robot;
     if (id)

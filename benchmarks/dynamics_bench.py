@@ -37,6 +37,7 @@ from hexgen.description import load_robot  # noqa: E402
 from hexgen.emit.generate import generate  # noqa: E402
 from hexgen.emit.writer import write_tree  # noqa: E402
 from hexgen.export import robot_to_mjcf, robot_to_urdf  # noqa: E402
+import pinocchio_casadi  # noqa: E402
 import pinocchio_cg  # noqa: E402
 from pinocchio_cxx import compile_flags, link_flags  # noqa: E402
 from results_file import merge  # noqa: E402
@@ -118,8 +119,9 @@ def numpy_timings(ref, legs, repeats):
 
 
 def operation_counts(build: Path, model: str, pcg_objects) -> dict:
-    """(contender, function) -> compiled op counts (pinocchio_cg.op_counts) for hexgen's kernels and
-    Pinocchio-CG's functions; hexgen's kernels exclude the wrapper's one sincos, which is counted as trig."""
+    """(contender, function) -> compiled op counts (pinocchio_cg.op_counts) for hexgen's kernels,
+    Pinocchio-CG's and Pinocchio<casadi::SX>'s functions (objects: CG, CG with sincos, CasADi); hexgen's
+    kernels exclude the wrapper's one sincos, which is counted as trig."""
     hexgen_kernels = {"leg_inverse_dynamics": f"hxk_{model}_inverse_dynamics_free", "leg_mass_matrix": f"hxk_{model}_mass_matrix",
                       "leg_forward_dynamics": f"hxk_{model}_forward_dynamics", "robot_inverse_dynamics": "hxk_robot_inverse_dynamics_unloaded"}
     counts = pinocchio_cg.op_counts(build / "lib" / "libhexgen.a", list(hexgen_kernels.values()))
@@ -131,6 +133,11 @@ def operation_counts(build: Path, model: str, pcg_objects) -> dict:
         out[("pinocchio_cg_local" if local else "pinocchio_cg", base)] = plain[k]
         # the same algebra, the libm calls replaced by one inline sincos (not counted, as for hexgen)
         out[("pinocchio_cg_local_sincos" if local else "pinocchio_cg_sincos", base)] = {**plain[k], "trig": 1}
+    casadi_names = {f: k.replace("pcg_", "pcas_") for f, k in pinocchio_cg.LEG_FUNCTIONS.items()}
+    pcas = pinocchio_cg.op_counts(pcg_objects[2], list(casadi_names.values()))
+    for function, k in casadi_names.items():
+        local = function.endswith("_local")
+        out[("pinocchio_casadi_local" if local else "pinocchio_casadi", function.removesuffix("_local"))] = pcas[k]
     return out
 
 
@@ -172,7 +179,9 @@ def main() -> int:
     print("Pinocchio + CppADCodeGen: generating its C (the generator compiles once, ~2.5 min) ...", file=sys.stderr)
     pcg = pinocchio_cg.generate(BUILD, BUILD / "pin_leg.txt", BUILD / "pin_robot.txt", generator_dir=BUILD_ROOT)
     pcg_sc = pinocchio_cg.with_hexgen_sincos(pcg, robot.leg_dof, 7, robot.num_legs * robot.leg_dof)
-    pcg_objects = pinocchio_cg.compile_objects(BUILD, [pcg, pcg_sc], [gen, ROOT / "c_runtime"])
+    print("Pinocchio<casadi::SX>: generating CasADi's C (the generator compiles once, ~2 min) ...", file=sys.stderr)
+    pcas, _ = pinocchio_casadi.generate(BUILD, BUILD / "pin_leg.txt", BUILD / "pin_robot.txt", generator_dir=BUILD_ROOT)
+    pcg_objects = pinocchio_cg.compile_objects(BUILD, [pcg, pcg_sc, pcas], [gen, ROOT / "c_runtime"])
     print("compiling the C++ harness (Pinocchio templates take a minute) ...", file=sys.stderr)
     subprocess.run([*compile_flags(), f"-I{gen}", f"-I{mj / 'include'}", str(ROOT / "benchmarks" / "dynamics_bench.cpp"),
                     *map(str, pcg_objects), str(BUILD / "lib" / "libhexgen.a"), *link_flags(), str(mjlib), f"-Wl,-rpath,{mj}",
@@ -190,12 +199,12 @@ def main() -> int:
     out = merge(suite, records)
     base = {r["function"]: r["median_ns"] for r in records if r["contender"] == "hexgen"}
     loop = {r["function"]: r.get("loop_mean_ns") for r in records if r["contender"] == "hexgen"}
-    print(f"{'function':<24} {'contender':<16} {'median ns':>10} {'p99 ns':>9} {'loop ns':>9} {'max err':>9} "
+    print(f"{'function':<24} {'contender':<26} {'median ns':>10} {'p99 ns':>9} {'loop ns':>9} {'max err':>9} "
           f"{'median / hexgen':>16} {'loop / hexgen':>14}")
     for fn in base:
         for r in [r for r in records if r["function"] == fn]:
             lp = r.get("loop_mean_ns")
-            print(f"{fn:<24} {r['contender']:<16} {r['median_ns']:>10.1f} {r['p99_ns']:>9.1f} "
+            print(f"{fn:<24} {r['contender']:<26} {r['median_ns']:>10.1f} {r['p99_ns']:>9.1f} "
                   f"{(lp if lp is not None else float('nan')):>9.1f} {r['max_abs_err']:>9.1e} {r['median_ns'] / base[fn]:>15.1f}x "
                   f"{(lp / loop[fn] if lp is not None else float('nan')):>13.1f}x")
     print(f"timer overhead subtracted: {records[0].get('timer_overhead_ns', 0):.1f} ns per call; wrote {out}")

@@ -91,14 +91,26 @@ _NEG = re.compile(r"\bv?xorp[sd]\b")           # x -> -x is a sign-bit flip
 _TRIG = re.compile(r"call\s+\S*<(sin|cos|sincos)f?(@plt)?>|R_X86_64_PLT32\s+(sin|cos|sincos)f?-0x4")
 
 
+_CALL = re.compile(r"(?:call|jmp)\s+[0-9a-f]+\s+<([\w.]+?)(?:\+0x[0-9a-f]+)?>")
+
+
 def op_counts(binary: Path, functions: list[str]) -> dict[str, dict[str, int]]:
-    """{function: {"arith": n, "neg": n, "trig": n}} from the disassembly of ``binary`` (module doc)."""
+    """{function: {"arith": n, "neg": n, "trig": n}} from the disassembly of ``binary`` (module doc); calls
+    to other functions of the same binary (CasADi's C keeps its body in a static function the compiler
+    may or may not inline) are counted into the caller, once per call site."""
     text = subprocess.run(["objdump", "-dr", "--no-show-raw-insn", str(binary)], capture_output=True, text=True, check=True).stdout
-    out = {}
-    for fn in functions:
-        m = re.search(rf"^[0-9a-f]+ <{re.escape(fn)}>:\n(.*?)(?=\n[0-9a-f]+ <|\Z)", text, re.S | re.M)
-        if not m:
-            raise ValueError(f"{fn} not found in {binary}")
-        body = m.group(1)
-        out[fn] = {"arith": len(_ARITH.findall(body)), "neg": len(_NEG.findall(body)), "trig": len(_TRIG.findall(body))}
-    return out
+    bodies = {m.group(1): m.group(2) for m in re.finditer(r"^[0-9a-f]+ <([\w.]+)>:\n(.*?)(?=\n[0-9a-f]+ <|\Z)", text, re.S | re.M)}
+
+    def count(fn: str, seen: tuple = ()) -> dict[str, int]:
+        body = bodies[fn]
+        out = {"arith": len(_ARITH.findall(body)), "neg": len(_NEG.findall(body)), "trig": len(_TRIG.findall(body))}
+        for callee in _CALL.findall(body):
+            if callee in bodies and callee != fn and callee not in seen:
+                for k, v in count(callee, seen + (fn,)).items():
+                    out[k] += v
+        return out
+
+    missing = [fn for fn in functions if fn not in bodies]
+    if missing:
+        raise ValueError(f"{', '.join(missing)} not found in {binary}")
+    return {fn: count(fn) for fn in functions}
