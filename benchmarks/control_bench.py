@@ -72,9 +72,12 @@ def main() -> int:
         exe = BUILD / f"control_bench_{precision}"
         subprocess.run(["cc", "-std=c99", *OPT.split(), f"-I{gen}", f"-I{runtime_dir()}",
                         str(ROOT / "benchmarks" / "control_bench.c"), str(archive), "-lm", "-o", str(exe)], check=True)
-        out = json.loads(subprocess.run([str(exe), str(path), str(args.repeats)], capture_output=True, text=True,
-                                        check=True).stdout)
-        records.append({"contender": f"hexgen_{precision}", "function": "control_step", **out})
+        proc = subprocess.run([str(exe), str(path), str(args.repeats)], capture_output=True, text=True, check=True)
+        for line in proc.stdout.splitlines():
+            out = json.loads(line)
+            variant = out.pop("variant")
+            records.append({"contender": f"hexgen_{precision}" + ("_warm" if variant == "warm" else ""),
+                            "function": "control_step", **out})
     step = result.log["step_ns"]
     records.append({"contender": "hexgen_double_ctypes", "function": "control_step", "calls": int(len(step)),
                     "median_ns": float(np.median(step)), "p99_ns": float(np.percentile(step, 99)),

@@ -147,6 +147,7 @@ def main() -> int:
     ap.add_argument("--repeats", type=int, default=20)
     ap.add_argument("--config", type=Path, default=ROOT / "configs" / "hexapod_paper.toml",
                     help="robot description (default: the paper's hexapod; others are recorded as suite dynamics_<robot>)")
+    ap.add_argument("--save-run", type=Path, help="also write this run's records there (for dynamics_ranges.py)")
     args = ap.parse_args()
     try:
         import mujoco
@@ -197,6 +198,9 @@ def main() -> int:
         if (r["contender"], r["function"]) in records_ops:
             r["ops"] = records_ops[(r["contender"], r["function"])]
     out = merge(suite, records)
+    if args.save_run:
+        args.save_run.parent.mkdir(parents=True, exist_ok=True)
+        args.save_run.write_text(json.dumps(records, indent=1) + "\n")
     base = {r["function"]: r["median_ns"] for r in records if r["contender"] == "hexgen"}
     loop = {r["function"]: r.get("loop_mean_ns") for r in records if r["contender"] == "hexgen"}
     print(f"{'function':<24} {'contender':<26} {'median ns':>10} {'p99 ns':>9} {'loop ns':>9} {'max err':>9} "

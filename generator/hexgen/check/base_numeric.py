@@ -43,9 +43,7 @@ def numeric_regressor(leg: Leg, q, qd, qdd, g) -> np.ndarray:
     """n x (11 n) standard regressor of the leg (body frame, fixed body, unloaded foot), numerically."""
     ref = LegReference(leg)
     n, k = ref.n, len(KINDS)
-    pi0 = np.zeros(k * n)
-    pi0[[k * j + KINDS.index("M") for j in range(n)]] = 1.0   # a valid point to difference from
-    pi0[[k * j + KINDS.index(s) for j in range(n) for s in ("XX", "YY", "ZZ")]] = 1.0
+    pi0 = np.array(_unit_point(n))
     _set_parameters(ref, pi0)
     tau0 = ref.inverse_dynamics(q, qd, qdd, g, np.zeros(3))
     cols = []
@@ -66,11 +64,22 @@ def friction_columns(leg: Leg, qd) -> list[np.ndarray]:
     return list(np.diag(qd).T) + list(np.diag(np.sign(qd)).T)
 
 
+def _unit_point(links: int, kinds=KINDS) -> list[float]:
+    """A valid parameter point to difference the regressor from (unit masses and diagonal inertias)."""
+    return [1.0 if k in ("M", "XX", "YY", "ZZ") else 0.0 for _ in range(links) for k in kinds]
+
+
+def _friction_values(leg: Leg) -> tuple[np.ndarray, np.ndarray]:
+    """The description's FV_j (N*m*s/rad) and FC_j (N*m) per joint, zeros where not given."""
+    joints = leg.model.joints
+    return (np.array([float(jt.viscous_friction or 0) for jt in joints]),
+            np.array([float(jt.coulomb_friction or 0) for jt in joints]))
+
+
 def friction_torque(leg: Leg, qd) -> np.ndarray:
     """The description's joint friction torques FV qd + FC sign(qd) (zeros without friction)."""
     qd = np.asarray(qd, float)
-    fv = np.array([float(jt.viscous_friction or 0) for jt in leg.model.joints])
-    fc = np.array([float(jt.coulomb_friction or 0) for jt in leg.model.joints])
+    fv, fc = _friction_values(leg)
     return fv * qd + fc * np.sign(qd)
 
 
@@ -128,8 +137,7 @@ def description_parameters(leg: Leg) -> np.ndarray:
         I = np.array([[float(x) for x in r] for r in jt.link.inertia]) + m * (c @ c * np.eye(3) - np.outer(c, c))
         out += [I[0, 0], I[0, 1], I[0, 2], I[1, 1], I[1, 2], I[2, 2], *(m * c), m, float(jt.motor_inertia)]
     if leg.model.has_friction:
-        out += [float(jt.viscous_friction or 0) for jt in leg.model.joints]
-        out += [float(jt.coulomb_friction or 0) for jt in leg.model.joints]
+        out += [x for values in _friction_values(leg) for x in values]
     return np.array(out)
 
 
@@ -160,9 +168,8 @@ def numeric_robot_regressor(robot: Robot, q, qd, qdd, g, omega, domega, accel) -
     """(L n + 6) x (10 + 11 L n, + 2 L n with friction) standard regressor of the robot ([tau; W], unloaded
     feet), numerically: platform first, then every leg's parameters in symbolic/robot_regressor's order."""
     ref = RobotReference(robot)
-    unit = {"M", "XX", "YY", "ZZ"}
-    pi0 = np.array([1.0 if k in unit else 0.0 for k in KINDS[:10]] +
-                   [x for leg in robot.legs for x in [1.0 if k in unit else 0.0 for _ in range(leg.model.dof) for k in KINDS]
+    pi0 = np.array(_unit_point(1, KINDS[:10]) +
+                   [x for leg in robot.legs for x in _unit_point(leg.model.dof)
                     + [0.0] * (_leg_size(leg) - len(KINDS) * leg.model.dof)])
     f, count = np.zeros(3 * robot.num_legs), pi0.size
 

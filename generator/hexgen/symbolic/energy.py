@@ -61,21 +61,20 @@ def mass_matrix_from_energy(energy: sp.Expr, qd) -> sp.Matrix:
 def ldl_solve(prog: Program, M: sp.Matrix, b: sp.Matrix) -> tuple[sp.Matrix, sp.Matrix]:
     """Solve M x = b for symmetric positive definite M by LDL^T; returns (x, pivots D).
 
-    One division per pivot (its reciprocal, then multiplications): a division costs several
-    multiplications' time. Exact zeros of M (e.g. the paper leg's M12 = M13 = 0) stay zeros of L, so
-    a block structure costs nothing."""
+    Exact zeros of M (e.g. the paper leg's M12 = M13 = 0, found symbolically) stay zeros of L, so a
+    block structure costs nothing. (Multiplying by each pivot's reciprocal instead of dividing saves
+    nothing here: CasADi folds x * (1/d) back into x / d.)"""
     n = M.shape[0]
     L = sp.eye(n)
-    D, D_inv = [None] * n, [None] * n
+    D = [None] * n
     for j in range(n):
         D[j] = prog.let(M[j, j] - sum(L[j, k] ** 2 * D[k] for k in range(j)))
-        D_inv[j] = prog.let(1 / D[j])
         for i in range(j + 1, n):
-            L[i, j] = prog.let((M[i, j] - sum(L[i, k] * L[j, k] * D[k] for k in range(j))) * D_inv[j])
+            L[i, j] = prog.let((M[i, j] - sum(L[i, k] * L[j, k] * D[k] for k in range(j))) / D[j])
     y = [None] * n
     for i in range(n):
         y[i] = prog.let(b[i] - sum(L[i, k] * y[k] for k in range(i)))
     x = [None] * n
     for i in range(n - 1, -1, -1):
-        x[i] = prog.let(y[i] * D_inv[i] - sum(L[k, i] * x[k] for k in range(i + 1, n)))
+        x[i] = prog.let(y[i] / D[i] - sum(L[k, i] * x[k] for k in range(i + 1, n)))
     return sp.Matrix(x), sp.Matrix(D)

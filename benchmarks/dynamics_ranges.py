@@ -1,0 +1,60 @@
+"""Ranges over several runs of dynamics_bench.py: the tables of docs/benchmarks.md (issue 16).
+
+    .venv/bin/python benchmarks/dynamics_ranges.py RUN1.json RUN2.json RUN3.json
+
+Each RUN is the list of one run's records (dynamics_bench.py --save-run writes it; or the suite's records
+of benchmarks/results.json). For each function and generated-code contender: its median (ns) and its
+ratio to hexgen's median of the same run, as min-max over the runs, and the compiled operation counts
+(the same in every run). Prints Markdown.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+FUNCTIONS = ("leg_inverse_dynamics", "leg_mass_matrix", "leg_forward_dynamics", "robot_inverse_dynamics")
+CONTENDERS = ("pinocchio_cg", "pinocchio_cg_local", "pinocchio_cg_sincos", "pinocchio_cg_local_sincos",
+              "pinocchio_casadi", "pinocchio_casadi_local", "pinocchio")
+
+
+def _span(values, fmt="{:.0f}", suffix=""):
+    lo, hi = min(values), max(values)
+    a, b = fmt.format(lo), fmt.format(hi)
+    return (a if a == b else f"{a}–{b}") + suffix
+
+
+def ranges(runs: list[list[dict]]) -> list[str]:
+    by = [{(r["contender"], r["function"]): r for r in run} for run in runs]
+    lines = [f"{len(runs)} runs; medians in ns; ratio = contender / hexgen in the same run; [compiled arithmetic ops]", "",
+             "| function | contender | median ns | ratio | p99 / median | ops |", "|---|---|---:|---:|---:|---:|"]
+    for fn in FUNCTIONS:
+        if not all(("hexgen", fn) in b for b in by):
+            continue
+        hx = [b[("hexgen", fn)] for b in by]
+        ops = hx[0].get("ops", {})
+        lines.append(f"| {fn} | hexgen | {_span([r['median_ns'] for r in hx])} | 1 | "
+                     f"{_span([r['p99_ns'] / r['median_ns'] for r in hx], '{:.2f}')} | {ops.get('arith', '')} |")
+        for c in CONTENDERS:
+            if not all((c, fn) in b for b in by):
+                continue
+            rs = [b[(c, fn)] for b in by]
+            ratio = [r["median_ns"] / h["median_ns"] for r, h in zip(rs, hx)]
+            ops = rs[0].get("ops", {})
+            lines.append(f"| | {c} | {_span([r['median_ns'] for r in rs])} | {_span(ratio, '{:.2f}', '×')} | "
+                         f"{_span([r['p99_ns'] / r['median_ns'] for r in rs], '{:.2f}')} | {ops.get('arith', '')} |")
+    return lines
+
+
+def main() -> int:
+    if len(sys.argv) < 2:
+        print(__doc__, file=sys.stderr)
+        return 2
+    runs = [json.loads(Path(p).read_text()) for p in sys.argv[1:]]
+    print("\n".join(ranges(runs)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
