@@ -122,21 +122,22 @@ def write_instances(robot, instances, path: Path):
     return problems
 
 
-def build_harnesses(robot) -> dict[str, Path]:
+def build_harnesses(robot, opt: str = OPT) -> dict[str, Path]:
+    """Every contender compiled with the same flags ``opt``."""
     import casadi as ca
     BUILD.mkdir(parents=True, exist_ok=True)
     exes = {}
     for precision in ("double", "float"):
         gen = write_tree(generate(robot, precision=precision).files, BUILD / f"gen_{precision}")
-        build_host(gen, BUILD / f"lib_{precision}", opt=OPT)
+        build_host(gen, BUILD / f"lib_{precision}", opt=opt)
         exe = BUILD / f"fdp_bench_hexgen_{precision}"
-        subprocess.run(["cc", "-std=c99", *OPT.split(), "-DBENCH_HEXGEN", f"-I{gen}", f"-I{runtime_dir()}",
+        subprocess.run(["cc", "-std=c99", *opt.split(), "-DBENCH_HEXGEN", f"-I{gen}", f"-I{runtime_dir()}",
                         str(ROOT / "benchmarks" / "fdp_bench.c"), str(BUILD / f"lib_{precision}" / "libhexgen.a"),
                         "-lm", "-o", str(exe)], check=True)
         exes[f"hexgen_{precision}"] = exe
     casadi_dir = Path(ca.__file__).parent
     exe = BUILD / "fdp_bench_daqp"
-    subprocess.run(["cc", "-std=c99", *OPT.split(), "-DBENCH_DAQP", f"-I{casadi_dir / 'include' / 'daqp'}",
+    subprocess.run(["cc", "-std=c99", *opt.split(), "-DBENCH_DAQP", f"-I{casadi_dir / 'include' / 'daqp'}",
                     str(ROOT / "benchmarks" / "fdp_bench.c"), str(casadi_dir / "libdaqpstat.a"), "-lm", "-o", str(exe)],
                    check=True)
     exes["daqp"] = exe
@@ -151,7 +152,7 @@ def build_harnesses(robot) -> dict[str, Path]:
     finally:
         os.chdir(cwd)
     exe = BUILD / "fdp_bench_qrqp"
-    subprocess.run(["cc", "-std=c99", *OPT.split(), "-DBENCH_QRQP", f"-I{BUILD}", str(ROOT / "benchmarks" / "fdp_bench.c"),
+    subprocess.run(["cc", "-std=c99", *opt.split(), "-DBENCH_QRQP", f"-I{BUILD}", str(ROOT / "benchmarks" / "fdp_bench.c"),
                     str(BUILD / "qrqp_fdp.c"), "-lm", "-o", str(exe)], check=True)
     exes["casadi_qrqp"] = exe
     return exes
@@ -204,10 +205,13 @@ def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--instances", type=int, default=1000, help="gait-cycle samples (each gives a tripod and a six-foot problem)")
     ap.add_argument("--repeats", type=int, default=20)
+    ap.add_argument("--opt", default=OPT, help=f"compiler flags of every contender (default {OPT}); other flags are "
+                                               "recorded as the suite fdp_<flags>, e.g. fdp_-O2")
+    ap.add_argument("--save-run", type=Path, help="also write this run's records there")
     args = ap.parse_args()
     robot = load_robot(ROOT / "configs" / "hexapod_paper.toml")
-    print("building the contenders ...", file=sys.stderr)
-    exes = build_harnesses(robot)
+    print(f"building the contenders ({args.opt}) ...", file=sys.stderr)
+    exes = build_harnesses(robot, args.opt)
     lib = HexgenLibrary(BUILD / "lib_double" / "libhexgen.so", BUILD / "gen_double" / "hexgen.json")
     records = []
     for family in ("gait", "stress"):
@@ -227,7 +231,10 @@ def main() -> int:
         records += [dict(r, family=family) for r in python_timings(problems, max(2, args.repeats // 10))]
     for r in records:
         r["precision"] = "float" if r["contender"].startswith("hexgen_float") else "double"
-    out = merge("fdp", records)
+    out = merge("fdp" if args.opt == OPT else "fdp_" + args.opt.replace(" ", ""), records)
+    if args.save_run:
+        args.save_run.parent.mkdir(parents=True, exist_ok=True)
+        args.save_run.write_text(json.dumps(records, indent=1) + "\n")
     print(f"{'set':<7} {'contender':<26} {'problem':<9} {'median us':>10} {'p99 us':>8} {'max us':>8} {'max err N':>10} "
           f"{'fail':>5} {'n':>5} {'median / hexgen':>16} {'warm hits':>9}")
     base = {(r["family"], r["problem"]): r["median_ns"] for r in records if r["contender"] == "hexgen_double"}

@@ -28,6 +28,18 @@ def test_generate_build_verify(tmp_path):
     assert "0 failed" in proc.stdout and (tmp_path / "v.json").exists()
 
 
+def test_standard_parameters_derivation_is_verified_too(tmp_path):
+    """--standard-parameters (the textbook derivation, for comparison) must pass the same independent
+    checks as the default base-parameter one, and say which it is."""
+    gen = tmp_path / "gen"
+    run("generate", PAPER, "-o", gen, "-q", "--standard-parameters")
+    report = (gen / "REPORT.md").read_text()
+    assert "derived from the description's standard inertial parameters" in report
+    assert "| `hxk_paper_leg_mass_matrix` | joint-space inertia matrix from the kinetic energy, with motor inertias | 30 |" in report
+    proc = run("verify", PAPER, "--generated", gen, "--samples", "5")
+    assert "0 failed" in proc.stdout
+
+
 def test_generate_replaces_its_own_output_but_not_a_foreign_folder(tmp_path):
     gen = tmp_path / "gen"
     run("generate", PAPER, "-o", gen, "-q")
