@@ -114,7 +114,12 @@ static int solve(const instance *inst, int i, double *f_out) {
   hx_fdp_warm w;
   int bad;
   if (!warm_mode) return solve_with(&inst[i], f_out, NULL);
-  w = memory[i];
+  /* the remembered memory, copied as far as it is used (a controller would not copy it at all) */
+  w.key = memory[i].key;
+  w.count = memory[i].count;
+  memcpy(w.rows, memory[i].rows, sizeof(int) * (size_t)w.count);
+  w.hits = memory[i].hits;
+  w.misses = memory[i].misses;
   bad = solve_with(&inst[i], f_out, &w);
   last_hit = w.hits > memory[i].hits;
   return bad;

@@ -242,11 +242,60 @@ int hx_leg_kinematics(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_
   return checked ? hx_leave((hx_real *)out, (int)(sizeof *out / sizeof(hx_real))) : HX_OK;
 }
 
+/* The mounts' R and p leg-minor (entry i of leg l at [i][l]), the same literals as hx_mounts. */
+static const hx_real hx_mount_R_lanes[9][HX_NUM_LEGS] = {
+  { 0.923076923076923, -0.9230769230769231, 0.0, 0.923076923076923, -0.9230769230769231, 0.0 },
+  { -0.38461538461538464, -0.3846153846153846, 1.0, 0.38461538461538464, 0.3846153846153846, -1.0 },
+  { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 },
+  { 0.38461538461538464, 0.3846153846153846, -1.0, -0.38461538461538464, -0.3846153846153846, 1.0 },
+  { 0.923076923076923, -0.9230769230769231, 0.0, 0.923076923076923, -0.9230769230769231, 0.0 },
+  { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 },
+  { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 },
+  { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 },
+  { 1.0, 1.0, 1.0, 1.0, 1.0, 1.0 },
+};
+static const hx_real hx_mount_p_lanes[3][HX_NUM_LEGS] = {
+  { 0.3, -0.30000000000000004, 0.0, 0.3, -0.30000000000000004, 0.0 },
+  { 0.125, 0.125, -0.125, -0.125, -0.125, 0.125 },
+  { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 },
+};
+
+/* hx_kinematics_to_body for every leg at once, the kernel's outputs leg-minor (entry i of leg l at
+ * [i * HX_NUM_LEGS + l]): the same products and sums in the same order (hx_to_body's, "+ 0" included:
+ * it turns -0 into +0), so every leg's result is bit for bit hx_leg_kinematics'; the loops over the legs
+ * vectorise. */
+static void hx_kinematics_to_body_lanes(const hx_real *pm, const hx_real *Jm, const hx_real *am,
+                                        hx_leg_kinematics_t out[HX_NUM_LEGS]) {
+  enum { L = HX_NUM_LEGS, n = HX_LEG_DOF };
+  hx_real p[3 * L], J[3 * n * L], a[3 * L];
+  int i, k, l;
+  for (i = 0; i < 3; ++i) {
+    const hx_real *r0 = hx_mount_R_lanes[3 * i], *r1 = hx_mount_R_lanes[3 * i + 1], *r2 = hx_mount_R_lanes[3 * i + 2];
+    for (l = 0; l < L; ++l) {
+      p[i * L + l] = r0[l] * pm[l] + r1[l] * pm[L + l] + r2[l] * pm[2 * L + l] + hx_mount_p_lanes[i][l];
+      a[i * L + l] = r0[l] * am[l] + r1[l] * am[L + l] + r2[l] * am[2 * L + l] + 0;
+    }
+    for (k = 0; k < n; ++k) {
+      for (l = 0; l < L; ++l) {
+        J[(i * n + k) * L + l] = r0[l] * Jm[k * L + l] + r1[l] * Jm[(n + k) * L + l] + r2[l] * Jm[(2 * n + k) * L + l] + 0;
+      }
+    }
+  }
+  for (l = 0; l < L; ++l) {
+    for (i = 0; i < 3; ++i) {
+      out[l].p[i] = p[i * L + l];
+      out[l].jdot_qd[i] = a[i * L + l];
+    }
+    for (k = 0; k < 3 * n; ++k) out[l].J[k] = J[k * L + l];
+  }
+}
+
 int hx_robot_kinematics(const hx_real q[HX_NUM_JOINTS], const hx_real qd[HX_NUM_JOINTS],
                         hx_leg_kinematics_t out[HX_NUM_LEGS]) {
   const int n_out = (int)(HX_NUM_LEGS * sizeof *out / sizeof(hx_real));
-  hx_real all[2 * HX_NUM_JOINTS], cs[2 * HX_LEG_DOF];
-  int status, leg;
+  hx_real qt[HX_NUM_JOINTS], qdt[HX_NUM_JOINTS], cst[2 * HX_NUM_JOINTS];
+  hx_real pm[3 * HX_NUM_LEGS], Jm[3 * HX_LEG_DOF * HX_NUM_LEGS], am[3 * HX_NUM_LEGS];
+  int status, leg, i;
   int checked; /* 1 when some input is not below 2^506: the results are then checked */
   if ((hx_real *)out == NULL) return HX_ERR_NULL;
   if ((status = hx_entry_status(0, q == NULL || qd == NULL)) != HX_OK)
@@ -255,11 +304,17 @@ int hx_robot_kinematics(const hx_real q[HX_NUM_JOINTS], const hx_real qd[HX_NUM_
   checked = !(hx_rt_all_finite(q, HX_NUM_JOINTS) & hx_rt_all_below(qd, HX_NUM_JOINTS, HX_RT_POW2_BITS(506)));
   if (checked && !(hx_rt_all_finite(q, HX_NUM_JOINTS) & hx_rt_all_finite(qd, HX_NUM_JOINTS)))
     return hx_fail((hx_real *)out, n_out, HX_ERR_NONFINITE_INPUT);
-  hx_rt_sincos(q, HX_NUM_JOINTS, all); /* all joints in one loop: it vectorises across legs */
+  /* every leg has the same model: the legs are the lanes of one kernel call (leg-minor copies of the
+   * inputs; the cos/sin of the joint-major angles are then the kernel's cs input as they stand) */
   for (leg = 0; leg < HX_NUM_LEGS; ++leg) {
-    hx_leg_cs(all, leg, cs);
-    hx_leg_kinematics_unchecked(leg, cs, qd + leg * HX_LEG_DOF, &out[leg]);
+    for (i = 0; i < HX_LEG_DOF; ++i) {
+      qt[i * HX_NUM_LEGS + leg] = q[leg * HX_LEG_DOF + i];
+      qdt[i * HX_NUM_LEGS + leg] = qd[leg * HX_LEG_DOF + i];
+    }
   }
+  hx_rt_sincos(qt, HX_NUM_JOINTS, cst);
+  hxk_paper_leg_kinematics_lanes(cst, qdt, pm, Jm, am);
+  hx_kinematics_to_body_lanes(pm, Jm, am, out);
   return checked ? hx_leave((hx_real *)out, n_out) : HX_OK;
 }
 

@@ -26,6 +26,7 @@
  *   hxk_paper_leg_model                            180  (62, 114, 0, 4, 0, 0)
  *   hxk_paper_leg_ik                                42  (13, 10, 2, 3, 11, 3)
  *   hxk_paper_leg_regressor                        180  (69, 93, 0, 18, 0, 0)
+ *   hxk_paper_leg_kinematics_lanes                 101  (32, 66, 0, 3, 0, 0)
  *   hxk_robot_inverse_dynamics                    1616  (723, 893, 0, 0, 0, 0)
  *   hxk_robot_inverse_dynamics_unloaded           1465  (656, 809, 0, 0, 0, 0)
  *   hxk_robot_regressor                           3244  (1292, 1757, 0, 195, 0, 0)
@@ -1793,6 +1794,157 @@ int hxk_paper_leg_regressor(const hx_real **arg, hx_real **res) {
   res[0][52]=a21;
   res[0][53]=a29;
   return 0;
+}
+
+/*
+ * hxk_paper_leg_kinematics_lanes: the contact point's p, J and Jdot qd sharing one evaluation (what the control step uses) (leg model "paper_leg", mount frame), for 6 legs
+ * at once: entry i of a port for leg l at [i * 6 + l]. The statements are those of the one-leg kernel,
+ * so every leg's result is bit for bit that kernel's; the loop over the legs has no control flow, and the
+ * compiler vectorises it across legs. 101 ops: 32 add/sub, 66 mul, 0 div, 3 neg, 0 trig, 0 sqrt per leg.
+ *   in  a0 cs       [6 x 6] cos(q_i) then sin(q_i) of the joint angles (the wrapper evaluates them)
+ *   in  a1 qd       [3 x 6] joint rates (rad/s)
+ *   out r0 p        [3 x 6] contact point, mount frame (m)
+ *   out r1 J        [9 x 6] mount frame (m/rad)
+ *   out r2 a        [3 x 6] Jdot qd, mount frame (m/s^2)
+ */
+void hxk_paper_leg_kinematics_lanes(const hx_real *HX_RESTRICT a0, const hx_real *HX_RESTRICT a1, hx_real *HX_RESTRICT r0, hx_real *HX_RESTRICT r1, hx_real *HX_RESTRICT r2) {
+  int l;
+  for (l = 0; l < 6; ++l) {
+    hx_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+    hx_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+    hx_real a24;
+    a00=2.0000000000000001e-01;
+    a01=a0[0 * 6 + l];
+    a02=a0[1 * 6 + l];
+    a03=(a01*a02);
+    a04=(a00*a03);
+    a05=2.9999999999999999e-01;
+    a06=a0[2 * 6 + l];
+    a07=(a06*a03);
+    a08=a0[5 * 6 + l];
+    a09=a0[4 * 6 + l];
+    a10=(a01*a09);
+    a11=(a08*a10);
+    a07=(a07-a11);
+    a11=(a05*a07);
+    a04=(a04+a11);
+    r0[0 * 6 + l]=a04;
+    a12=a0[3 * 6 + l];
+    a13=(a02*a12);
+    a14=(a00*a13);
+    a15=(a06*a13);
+    a16=(a12*a09);
+    a17=(a08*a16);
+    a15=(a15-a17);
+    a17=(a05*a15);
+    a14=(a14+a17);
+    r0[1 * 6 + l]=a14;
+    a18=-5.0000000000000003e-02;
+    a19=(a00*a09);
+    a18=(a18-a19);
+    a19=(a02*a08);
+    a20=(a06*a09);
+    a19=(a19+a20);
+    a20=(a05*a19);
+    a20=(a18-a20);
+    r0[2 * 6 + l]=a20;
+    a21=(-a14);
+    r1[0 * 6 + l]=a21;
+    a21=5.0000000000000003e-02;
+    a21=(a21+a20);
+    a22=(a01*a21);
+    r1[1 * 6 + l]=a22;
+    a20=(a20-a18);
+    a18=(a01*a20);
+    r1[2 * 6 + l]=a18;
+    r1[3 * 6 + l]=a04;
+    a21=(a12*a21);
+    r1[4 * 6 + l]=a21;
+    a20=(a12*a20);
+    r1[5 * 6 + l]=a20;
+    a20=0.;
+    r1[6 * 6 + l]=a20;
+    a04=(a01*a04);
+    a14=(a12*a14);
+    a04=(a04+a14);
+    a04=(-a04);
+    r1[7 * 6 + l]=a04;
+    a11=(a01*a11);
+    a17=(a12*a17);
+    a11=(a11+a17);
+    a11=(-a11);
+    r1[8 * 6 + l]=a11;
+    a11=a1[0 * 6 + l];
+    a17=(a02*a11);
+    a11=(a11*a09);
+    a04=(a08*a11);
+    a14=(a17*a04);
+    a14=(a00*a14);
+    a20=a1[1 * 6 + l];
+    a21=hx_sq(a20);
+    a18=hx_sq(a17);
+    a21=(a21+a18);
+    a21=(a00*a21);
+    a18=(a06*a21);
+    a14=(a14-a18);
+    a18=a1[2 * 6 + l];
+    a22=(a20+a18);
+    a23=hx_sq(a22);
+    a24=(a06*a17);
+    a04=(a04-a24);
+    a24=hx_sq(a04);
+    a23=(a23+a24);
+    a23=(a05*a23);
+    a14=(a14-a23);
+    a07=(a07*a14);
+    a10=(a06*a10);
+    a03=(a08*a03);
+    a10=(a10+a03);
+    a03=(a06*a11);
+    a23=(a17*a03);
+    a00=(a00*a23);
+    a21=(a08*a21);
+    a00=(a00+a21);
+    a21=(a08*a17);
+    a03=(a03+a21);
+    a04=(a04*a03);
+    a04=(a05*a04);
+    a00=(a00-a04);
+    a10=(a10*a00);
+    a07=(a07-a10);
+    a10=4.0000000000000002e-01;
+    a11=(a20*a11);
+    a10=(a10*a11);
+    a22=(a22*a03);
+    a11=(a06*a11);
+    a20=(a20*a17);
+    a20=(a08*a20);
+    a18=(a18*a03);
+    a20=(a20+a18);
+    a11=(a11+a20);
+    a22=(a22+a11);
+    a05=(a05*a22);
+    a10=(a10+a05);
+    a12=(a12*a10);
+    a07=(a07+a12);
+    r2[0 * 6 + l]=a07;
+    a15=(a15*a14);
+    a16=(a06*a16);
+    a13=(a08*a13);
+    a16=(a16+a13);
+    a16=(a16*a00);
+    a15=(a15-a16);
+    a01=(a01*a10);
+    a15=(a15-a01);
+    r2[1 * 6 + l]=a15;
+    a09=(a09*a08);
+    a02=(a02*a06);
+    a09=(a09-a02);
+    a09=(a09*a00);
+    a19=(a19*a14);
+    a09=(a09-a19);
+    r2[2 * 6 + l]=a09;
+  }
 }
 
 /*

@@ -20,6 +20,13 @@ extern "C" {
  * i-th input and res[i] to the i-th output, every one non-NULL; kernels of leg models work in the
  * leg's mount frame. The public API in hexgen.h checks inputs and rotates frames; call that instead. */
 
+/* restrict (C99) tells the compiler that a lanes kernel's arrays do not overlap, so it may vectorise */
+#ifdef __cplusplus
+#define HX_RESTRICT __restrict
+#else
+#define HX_RESTRICT restrict
+#endif
+
 int hxk_paper_leg_fk(const hx_real **arg, hx_real **res);  /* 23 ops */
 int hxk_paper_leg_jacobian(const hx_real **arg, hx_real **res);  /* 38 ops */
 int hxk_paper_leg_jdot_qd(const hx_real **arg, hx_real **res);  /* 76 ops */
@@ -33,6 +40,8 @@ int hxk_paper_leg_kinematics(const hx_real **arg, hx_real **res);  /* 101 ops */
 int hxk_paper_leg_model(const hx_real **arg, hx_real **res);  /* 180 ops */
 int hxk_paper_leg_ik(const hx_real **arg, hx_real **res);  /* 42 ops */
 int hxk_paper_leg_regressor(const hx_real **arg, hx_real **res);  /* 180 ops */
+/* 6 legs at once: entry i of port k for leg l at a<k>[i * 6 + l] / r<k>[...] */
+void hxk_paper_leg_kinematics_lanes(const hx_real *HX_RESTRICT a0, const hx_real *HX_RESTRICT a1, hx_real *HX_RESTRICT r0, hx_real *HX_RESTRICT r1, hx_real *HX_RESTRICT r2);  /* 101 ops per leg */
 int hxk_robot_inverse_dynamics(const hx_real **arg, hx_real **res);  /* 1616 ops */
 int hxk_robot_inverse_dynamics_unloaded(const hx_real **arg, hx_real **res);  /* 1465 ops */
 int hxk_robot_regressor(const hx_real **arg, hx_real **res);  /* 3244 ops */

@@ -13,7 +13,7 @@ from ..symbolic.inertias import base_inertias, robot_base_inertias
 from ..symbolic.regressor import base_regressor_function
 from ..symbolic.robot_regressor import robot_regressor_function
 from .bounds import free_input_exponent
-from .c_printer import is_polynomial, kernel_body, op_count
+from .c_printer import is_polynomial, kernel_body, lanes_body, op_count
 from .casadi_bridge import to_casadi
 from .render import KernelSpec, PortSpec, check_identifiers, render_files, template_context
 
@@ -57,13 +57,14 @@ def _joints_read(f, fn: SymbolicFunction) -> tuple[int, ...]:
     return tuple(sorted(read))
 
 
-def _spec(fn: SymbolicFunction, c_name: str, model: str | None, real: str) -> KernelSpec:
+def _spec(fn: SymbolicFunction, c_name: str, model: str | None, real: str, lanes: int = 0) -> KernelSpec:
     f = to_casadi(fn, c_name)
-    return KernelSpec(c_name, fn.name, fn.doc, model,
+    body = kernel_body(f, real)
+    return KernelSpec(c_name, fn.name + ("_lanes" if lanes else ""), fn.doc, model,
                       tuple(PortSpec(p.name, len(p.entries), p.doc) for p in fn.inputs),
                       tuple(PortSpec(p.name, len(p.entries), p.doc) for p in fn.outputs),
-                      op_count(f), kernel_body(f, real), *_overflow_bounds(f, fn, real),
-                      joints_read=_joints_read(f, fn))
+                      op_count(f), lanes_body(body, lanes) if lanes else body, *_overflow_bounds(f, fn, real),
+                      joints_read=_joints_read(f, fn), lanes=lanes)
 
 
 def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, precision: str = "double",
@@ -92,6 +93,10 @@ def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, p
         t1 = time.perf_counter()
         progress(f"emitting {len(fns)} kernels of '{model.name}'")
         kernels.extend(_spec(fn, f"hxk_{model.name}_{fn.name}", model.name, precision) for fn in fns)
+        if len(robot.leg_models) == 1 and robot.num_legs > 1:
+            # every leg has this model: the fused kinematics of all legs at once, vectorised across legs
+            kin = next(fn for fn in fns if fn.name == "kinematics")
+            kernels.append(_spec(kin, f"hxk_{model.name}_kinematics_lanes", model.name, precision, robot.num_legs))
         t2 = time.perf_counter()
         t_sym, t_emit = t_sym + t1 - t0, t_emit + t2 - t1
         why = supports_analytic_ik(model)

@@ -24,6 +24,7 @@ KERNEL_ORDER = ("fk", "jacobian", "jdot_qd", "mass_matrix", "kinetic_energy", "b
                 "inverse_dynamics_free", "forward_dynamics", "kinematics", "model", "ik")
 # kinds whose kernels one public wrapper calls (its entry and exit checks must hold for all of them)
 WRAPPER_KINDS = {"inverse_dynamics": ("inverse_dynamics", "inverse_dynamics_free"),
+                 "kinematics": ("kinematics", "kinematics_lanes"),
                  "robot_inverse_dynamics": ("robot_inverse_dynamics", "robot_inverse_dynamics_unloaded")}
 
 # file name -> template name; one template per output file
@@ -66,6 +67,7 @@ class KernelSpec:
     bounded: bool = False   # a polynomial of the joints' cos/sin only: finite for every finite input
     input_limit: int | None = None   # polynomial: inputs other than cos/sin below 2^input_limit cannot overflow it
     joints_read: tuple[int, ...] = ()   # leg kernels: joints whose cos/sin the kernel reads
+    lanes: int = 0   # > 0: evaluates that many legs at once (c_printer.lanes_body's layout), else arg/res arrays
 
 
 def _snap(x: float) -> float:
@@ -163,6 +165,7 @@ def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: li
         "facets": facets,
         "kernels": kernels,
         "robot_kernel": next(k for k in kernels if k.kind == "robot_inverse_dynamics"),
+        "lanes_kinematics": next((k for k in kernels if k.kind == "kinematics_lanes"), None),
         "robot_kernel_unloaded": next(k for k in kernels if k.kind == "robot_inverse_dynamics_unloaded"),
         "unsupported_ik": unsupported_ik,
         "real": real,

@@ -7,8 +7,10 @@ those of the standard parameters they are named after. So a parameter set with e
 in its standard parameter's place and every other parameter zero gives the same torques, the same
 inertia matrix and the same kinetic energy as the description's own, exactly, while the zeros drop
 whole terms from the derivation: Khalil's way to a minimum-operation model (Khalil & Dombre 2002,
-Sec. 9.7). A zeroed parameter is not physical (e.g. link 1 keeps no mass), so this set serves joint-
-space quantities only: the wrench a leg exerts on its body (full-robot functions) needs the standard set.
+Sec. 9.7). A zeroed parameter is not physical (e.g. link 1 keeps no mass), so the leg's set
+(base_inertias) serves the joint-space quantities of a leg on a fixed body only; the full-robot functions,
+whose platform wrench depends on more, take the floating-base grouping of symbolic/robot_regressor.py
+(robot_base_inertias), which keeps both the torques and that wrench.
 """
 
 from __future__ import annotations
