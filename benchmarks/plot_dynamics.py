@@ -20,16 +20,18 @@ FUNCTIONS = [("leg_fk", "leg FK"), ("leg_jacobian", "leg J"), ("leg_mass_matrix"
              ("leg_forward_dynamics", "leg FD"),
              ("robot_inverse_dynamics", "robot ID")]
 CONTENDERS = [("hexgen", "hexgen (generated C)"), ("pinocchio", "Pinocchio"), ("pinocchio_cg", "Pinocchio-CG (CppADCodeGen)"),
-              ("pinocchio_cg_sincos", "Pinocchio-CG, hexgen's sincos"), ("mujoco", "MuJoCo")]
+              ("pinocchio_cg_sincos", "Pinocchio-CG, hexgen's sincos"), ("pinocchio_casadi", "Pinocchio<casadi::SX>"),
+              ("mujoco", "MuJoCo")]
 TARGETS = {"leg_mass_matrix": 8, "leg_inverse_dynamics": 8, "leg_forward_dynamics": 8, "robot_inverse_dynamics": 5}
-CG_TARGETS = {"pinocchio_cg": 2.5, "pinocchio_cg_sincos": 1.5}   # issue 16, on leg ID, M, FD and robot ID
+CG_TARGETS = {"pinocchio_cg": 2.5, "pinocchio_cg_sincos": 1.5, "pinocchio_casadi": 2.5}   # issue 16: leg ID, M, FD, robot ID
 
 
 def best(median: dict, who: str, f: str) -> float:
-    """A contender's median, for Pinocchio-CG the faster of its world and local conventions (M, FD)."""
+    """A contender's median, for generated Pinocchio the faster of its world and local conventions (M, FD)."""
     values = [median.get((who, f), np.nan)]
-    if who.startswith("pinocchio_cg"):
-        values.append(median.get((who.replace("pinocchio_cg", "pinocchio_cg_local"), f), np.nan))
+    for code in ("pinocchio_cg", "pinocchio_casadi"):
+        if who.startswith(code):
+            values.append(median.get((who.replace(code, code + "_local"), f), np.nan))
     return float(np.nanmin(values)) if np.any(np.isfinite(values)) else np.nan
 
 
@@ -45,11 +47,12 @@ def main() -> int:
               title="Per call, timed alone (same process, interleaved)")
     ax[0].legend(fontsize=7)
     pairs = [("pinocchio", "Pinocchio / hexgen"), ("pinocchio_cg", "Pinocchio-CG / hexgen"),
-             ("pinocchio_cg_sincos", "Pinocchio-CG with hexgen's sincos / hexgen")]
+             ("pinocchio_cg_sincos", "Pinocchio-CG with hexgen's sincos / hexgen"),
+             ("pinocchio_casadi", "Pinocchio<casadi::SX> / hexgen")]
     width = 0.8 / len(pairs)
     for k, (who, label) in enumerate(pairs):
         ratio = [best(median, who, f) / median[("hexgen", f)] for f, _ in FUNCTIONS]
-        xs = x + (k - 1) * width
+        xs = x + (k - (len(pairs) - 1) / 2) * width
         ax[1].bar(xs, ratio, width, label=label)
         for i, (f, _) in enumerate(FUNCTIONS):
             if np.isfinite(ratio[i]):
