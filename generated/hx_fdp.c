@@ -222,11 +222,13 @@ static unsigned hx_fdp_warm_key(const hx_fdp_input *in, int sides) {
          ((unsigned)(in->objective == HX_FDP_OBJECTIVE_TORQUE) << (HX_NUM_LEGS + 5));
 }
 
-/* Remember the inequality rows active at the optimum (multiplier > 0) for the next call. */
-static void hx_fdp_warm_record(hx_fdp_warm *warm, unsigned key, const hx_real *y_ineq, int mi) {
+/* Remember the inequality rows active at the optimum (multiplier > 0) for the next call; none when the
+ * QP took only its 6 equality steps (the common case while walking: nothing to scan). */
+static void hx_fdp_warm_record(hx_fdp_warm *warm, unsigned key, const hx_real *y_ineq, int mi, int iterations) {
   int i;
   warm->key = key;
   warm->count = 0;
+  if (iterations == 6) return;
   for (i = 0; i < mi; ++i) {
     if (y_ineq[i] > 0) warm->rows[warm->count++] = i;
   }
@@ -396,7 +398,7 @@ static int hx_fdp_solve_any(const hx_fdp_input *in, hx_fdp_output *out, hx_fdp_w
       ++warm->misses;
     }
     if (qp_status == HX_QP_OK) {
-      hx_fdp_warm_record(warm, key, ws->y + 6, mi);
+      hx_fdp_warm_record(warm, key, ws->y + 6, mi, iterations);
     } else {
       warm->key = 0;   /* nothing to start from next time */
     }
