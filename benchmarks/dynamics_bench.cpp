@@ -191,6 +191,23 @@ int main(int argc, char **argv) {
   out.push_back(run("hexgen", "robot_kinematics_fused", nrob,
                     [&](int i) { hx_robot_kinematics(robots[i].q, robots[i].qd, ki); g_sink[0] += ki[0].J[0]; },
                     [&](int i) { hx_robot_kinematics(robots[i].q, robots[i].qd, ki); return kinematics_error(i); }));
+  // every leg's fixed-body inverse dynamics under a foot force: one call (the legs as lanes when they
+  // share a model) against six calls of the one-leg function, whose torques it must reproduce
+  double feet_f[3 * kLegs], tau_all[kJ], tau_loop[kJ];
+  for (int j = 0; j < kLegs; ++j) { feet_f[3 * j] = 1.0 + j; feet_f[3 * j + 1] = -2.0 + 0.5 * j; feet_f[3 * j + 2] = 20.0 - j; }
+  const double g_down[3] = {0, 0, -9.81};
+  auto legs_loop = [&](int i) {
+    for (int j = 0; j < kLegs; ++j)
+      hx_leg_inverse_dynamics(j, robots[i].q + j * kDof, robots[i].qd + j * kDof, robots[i].qdd + j * kDof, g_down,
+                              feet_f + 3 * j, tau_loop + j * kDof);
+  };
+  out.push_back(run("hexgen", "legs_inverse_dynamics", nrob,
+                    [&](int i) { hx_legs_inverse_dynamics(robots[i].q, robots[i].qd, robots[i].qdd, g_down, feet_f, tau_all); g_sink[0] += tau_all[0]; },
+                    [&](int i) { hx_legs_inverse_dynamics(robots[i].q, robots[i].qd, robots[i].qdd, g_down, feet_f, tau_all);
+                                 legs_loop(i); return maxdiff(tau_all, tau_loop, kJ); }));
+  out.push_back(run("hexgen_leg_by_leg", "legs_inverse_dynamics", nrob, [&](int i) { legs_loop(i); g_sink[0] += tau_loop[0]; },
+                    [&](int i) { legs_loop(i); hx_legs_inverse_dynamics(robots[i].q, robots[i].qd, robots[i].qdd, g_down, feet_f, tau_all);
+                                 return maxdiff(tau_all, tau_loop, kJ); }));
 
   // ---- Pinocchio ----
   pinocchio::Model pleg, prob;

@@ -14,9 +14,10 @@ import json
 import sys
 from pathlib import Path
 
-FUNCTIONS = ("leg_inverse_dynamics", "leg_mass_matrix", "leg_forward_dynamics", "robot_inverse_dynamics")
+FUNCTIONS = ("leg_inverse_dynamics", "leg_mass_matrix", "leg_forward_dynamics", "robot_inverse_dynamics",
+             "leg_inverse_dynamics_loaded", "legs_inverse_dynamics", "robot_kinematics_fused", "robot_model_fused")
 CONTENDERS = ("pinocchio_cg", "pinocchio_cg_local", "pinocchio_cg_sincos", "pinocchio_cg_local_sincos",
-              "pinocchio_casadi", "pinocchio_casadi_local", "pinocchio")
+              "pinocchio_casadi", "pinocchio_casadi_local", "pinocchio", "hexgen_leg_by_leg")
 
 
 def _span(values, fmt="{:.0f}", suffix=""):

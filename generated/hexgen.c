@@ -496,6 +496,42 @@ int hx_leg_inverse_dynamics(int leg, const hx_real q[HX_LEG_DOF], const hx_real 
   return checked ? hx_leave(tau, HX_LEG_DOF) : HX_OK;
 }
 
+int hx_legs_inverse_dynamics(const hx_real q[HX_NUM_JOINTS], const hx_real qd[HX_NUM_JOINTS],
+                             const hx_real qdd[HX_NUM_JOINTS], const hx_real g[3], const hx_real f[3 * HX_NUM_LEGS],
+                             hx_real tau[HX_NUM_JOINTS]) {
+  hx_real qt[HX_NUM_JOINTS], qdt[HX_NUM_JOINTS], qddt[HX_NUM_JOINTS], cst[2 * HX_NUM_JOINTS];
+  hx_real gm[3 * HX_NUM_LEGS], fm[3 * HX_NUM_LEGS], taut[HX_NUM_JOINTS];
+  int status, leg, i;
+  int checked; /* 1 when some input is not below 2^506: the results are then checked */
+  if (tau == NULL) return HX_ERR_NULL;
+  if ((status = hx_entry_status(0, q == NULL || qd == NULL || qdd == NULL || g == NULL || f == NULL)) != HX_OK)
+    return hx_fail(tau, HX_NUM_JOINTS, status);
+  /* inputs below 2^506: the kernel provably stays finite (hexgen.emit.bounds), results unchecked */
+  checked = !(hx_rt_all_finite(q, HX_NUM_JOINTS) & hx_rt_all_below(qd, HX_NUM_JOINTS, HX_RT_POW2_BITS(506)) & hx_rt_all_below(qdd, HX_NUM_JOINTS, HX_RT_POW2_BITS(506)) & hx_rt_all_below(g, 3, HX_RT_POW2_BITS(506)) & hx_rt_all_below(f, 3 * HX_NUM_LEGS, HX_RT_POW2_BITS(506)));
+  if (checked && !(hx_rt_all_finite(q, HX_NUM_JOINTS) & hx_rt_all_finite(qd, HX_NUM_JOINTS) & hx_rt_all_finite(qdd, HX_NUM_JOINTS) & hx_rt_all_finite(g, 3) & hx_rt_all_finite(f, 3 * HX_NUM_LEGS)))
+    return hx_fail(tau, HX_NUM_JOINTS, HX_ERR_NONFINITE_INPUT);
+  /* every leg has the same model: the legs are the lanes of one kernel call (inputs leg-minor, gravity
+   * and foot force in each leg's mount frame) */
+  for (leg = 0; leg < HX_NUM_LEGS; ++leg) {
+    hx_real v[3];
+    for (i = 0; i < HX_LEG_DOF; ++i) {
+      qt[i * HX_NUM_LEGS + leg] = q[leg * HX_LEG_DOF + i];
+      qdt[i * HX_NUM_LEGS + leg] = qd[leg * HX_LEG_DOF + i];
+      qddt[i * HX_NUM_LEGS + leg] = qdd[leg * HX_LEG_DOF + i];
+    }
+    hx_to_mount(&hx_mounts[leg], g, v, 0);
+    for (i = 0; i < 3; ++i) gm[i * HX_NUM_LEGS + leg] = v[i];
+    hx_to_mount(&hx_mounts[leg], f + 3 * leg, v, 0);
+    for (i = 0; i < 3; ++i) fm[i * HX_NUM_LEGS + leg] = v[i];
+  }
+  hx_rt_sincos(qt, HX_NUM_JOINTS, cst);
+  hxk_paper_leg_inverse_dynamics_lanes(cst, qdt, qddt, gm, fm, taut);
+  for (leg = 0; leg < HX_NUM_LEGS; ++leg) {
+    for (i = 0; i < HX_LEG_DOF; ++i) tau[leg * HX_LEG_DOF + i] = taut[i * HX_NUM_LEGS + leg];
+  }
+  return checked ? hx_leave(tau, HX_NUM_JOINTS) : HX_OK;
+}
+
 int hx_leg_forward_dynamics(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_LEG_DOF],
                             const hx_real tau[HX_LEG_DOF], const hx_real g[3], const hx_real f[3],
                             hx_real qdd[HX_LEG_DOF]) {

@@ -127,6 +127,19 @@ int hx_leg_inverse_dynamics(int leg, const hx_real q[HX_LEG_DOF], const hx_real 
                             hx_real tau[HX_LEG_DOF]);
 
 /*
+ * hx_leg_inverse_dynamics for every leg at once, each on the fixed body: q, qd, qdd and tau leg-major
+ * (rad, rad/s, rad/s^2, N*m), g as above, f[3 * HX_NUM_LEGS] the ground reaction ON each foot, body
+ * frame (N; zero for a swing leg). Every leg of this robot has the same model, so the legs are the lanes
+ * of one kernel call that the compiler vectorises; it always takes the kernel with the foot-force
+ * terms, so a leg with f = 0 gets hx_leg_inverse_dynamics' torques to round-off, not bit for bit (that
+ * function then takes a kernel without them).
+ * Returns HX_OK, HX_ERR_NULL, HX_ERR_NONFINITE_INPUT or HX_ERR_NONFINITE_OUTPUT (all outputs zeroed).
+ */
+int hx_legs_inverse_dynamics(const hx_real q[HX_NUM_JOINTS], const hx_real qd[HX_NUM_JOINTS],
+                             const hx_real qdd[HX_NUM_JOINTS], const hx_real g[3], const hx_real f[3 * HX_NUM_LEGS],
+                             hx_real tau[HX_NUM_JOINTS]);
+
+/*
  * Forward dynamics qdd = M^-1 (tau + J^T f - H) (rad/s^2), by an LDL^T factorisation of M.
  * Returns as hx_leg_fk, or HX_ERR_SINGULAR if a pivot of M is not positive.
  */

@@ -27,6 +27,7 @@
  *   hxk_paper_leg_ik                                42  (13, 10, 2, 3, 11, 3)
  *   hxk_paper_leg_regressor                        180  (69, 93, 0, 18, 0, 0)
  *   hxk_paper_leg_kinematics_lanes                 101  (32, 66, 0, 3, 0, 0)
+ *   hxk_paper_leg_inverse_dynamics_lanes           134  (54, 80, 0, 0, 0, 0)
  *   hxk_robot_inverse_dynamics                    1616  (723, 893, 0, 0, 0, 0)
  *   hxk_robot_inverse_dynamics_unloaded           1465  (656, 809, 0, 0, 0, 0)
  *   hxk_robot_regressor                           3244  (1292, 1757, 0, 195, 0, 0)
@@ -1944,6 +1945,194 @@ void hxk_paper_leg_kinematics_lanes(const hx_real *HX_RESTRICT a0, const hx_real
     a19=(a19*a14);
     a09=(a09-a19);
     r2[2 * 6 + l]=a09;
+  }
+}
+
+/*
+ * hxk_paper_leg_inverse_dynamics_lanes: tau = M qdd + H - J^T f by Newton-Euler (leg model "paper_leg", mount frame), for 6 legs
+ * at once: entry i of a port for leg l at [i * 6 + l]. The statements are those of the one-leg kernel,
+ * so every leg's result is bit for bit that kernel's; the loop over the legs has no control flow, and the
+ * compiler vectorises it across legs. 134 ops: 54 add/sub, 80 mul, 0 div, 0 neg, 0 trig, 0 sqrt per leg.
+ *   in  a0 cs       [6 x 6] cos(q_i) then sin(q_i) of the joint angles (the wrapper evaluates them)
+ *   in  a1 qd       [3 x 6] joint rates (rad/s)
+ *   in  a2 qdd      [3 x 6] rad/s^2
+ *   in  a3 g        [3 x 6] gravity acceleration, mount frame (m/s^2)
+ *   in  a4 f        [3 x 6] ground reaction force ON the foot, mount frame (N)
+ *   out r0 tau      [3 x 6] N*m
+ */
+void hxk_paper_leg_inverse_dynamics_lanes(const hx_real *HX_RESTRICT a0, const hx_real *HX_RESTRICT a1, const hx_real *HX_RESTRICT a2, const hx_real *HX_RESTRICT a3, const hx_real *HX_RESTRICT a4, hx_real *HX_RESTRICT r0) {
+  int l;
+  for (l = 0; l < 6; ++l) {
+    hx_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+    hx_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+    hx_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+    a00=3.1689999999999999e-03;
+    a01=a2[0 * 6 + l];
+    a00=(a00*a01);
+    a02=a0[4 * 6 + l];
+    a03=1.9189999999999999e-03;
+    a04=a1[1 * 6 + l];
+    a05=a0[1 * 6 + l];
+    a06=a1[0 * 6 + l];
+    a07=(a05*a06);
+    a08=(a04*a07);
+    a09=(a01*a02);
+    a09=(a08+a09);
+    a10=(a03*a09);
+    a11=2.1329999999999999e-03;
+    a08=(a11*a08);
+    a10=(a10-a08);
+    a08=a0[2 * 6 + l];
+    a12=6.8000000000000005e-04;
+    a13=a1[2 * 6 + l];
+    a14=(a04+a13);
+    a15=a0[5 * 6 + l];
+    a06=(a06*a02);
+    a16=(a15*a06);
+    a17=(a08*a07);
+    a16=(a16-a17);
+    a17=(a14*a16);
+    a17=(a12*a17);
+    a18=6.7989999999999999e-04;
+    a19=(a13*a16);
+    a20=(a08*a09);
+    a19=(a19-a20);
+    a01=(a05*a01);
+    a20=(a04*a06);
+    a01=(a01-a20);
+    a21=(a15*a01);
+    a19=(a19-a21);
+    a19=(a18*a19);
+    a17=(a17-a19);
+    a19=(a08*a17);
+    a10=(a10+a19);
+    a19=4.4999999999999997e-03;
+    a21=a3[0 * 6 + l];
+    a22=a0[3 * 6 + l];
+    a23=(a21*a22);
+    a24=a0[0 * 6 + l];
+    a25=a3[1 * 6 + l];
+    a26=(a24*a25);
+    a23=(a23-a26);
+    a26=2.0000000000000001e-01;
+    a27=(a01-a20);
+    a27=(a26*a27);
+    a27=(a23+a27);
+    a27=(a19*a27);
+    a28=1.3599000000000000e-03;
+    a29=(a08*a06);
+    a30=(a15*a07);
+    a29=(a29+a30);
+    a30=(a14*a29);
+    a28=(a28*a30);
+    a27=(a27-a28);
+    a28=2.9999999999999999e-01;
+    a31=a4[0 * 6 + l];
+    a32=(a31*a22);
+    a33=a4[1 * 6 + l];
+    a34=(a24*a33);
+    a32=(a32-a34);
+    a34=(a28*a32);
+    a27=(a27+a34);
+    a34=(a15*a27);
+    a10=(a10+a34);
+    a10=(a02*a10);
+    a17=(a15*a17);
+    a34=1.2999999999999999e-02;
+    a23=(a34*a23);
+    a35=4.0520000000000000e-03;
+    a35=(a35*a20);
+    a23=(a23-a35);
+    a17=(a17-a23);
+    a27=(a08*a27);
+    a17=(a17-a27);
+    a13=(a13*a29);
+    a09=(a15*a09);
+    a13=(a13+a09);
+    a01=(a08*a01);
+    a13=(a13-a01);
+    a30=(a30+a13);
+    a30=(a19*a30);
+    a32=(a32-a30);
+    a32=(a26*a32);
+    a17=(a17-a32);
+    a17=(a05*a17);
+    a10=(a10+a17);
+    a00=(a00-a10);
+    r0[0 * 6 + l]=a00;
+    a00=a2[1 * 6 + l];
+    a10=a2[2 * 6 + l];
+    a17=(a00+a10);
+    a29=(a16*a29);
+    a32=(a17-a29);
+    a32=(a19*a32);
+    a30=a4[2 * 6 + l];
+    a13=(a05*a30);
+    a31=(a24*a31);
+    a33=(a33*a22);
+    a31=(a31+a33);
+    a33=(a02*a31);
+    a13=(a13+a33);
+    a33=(a08*a13);
+    a30=(a30*a02);
+    a31=(a05*a31);
+    a30=(a30-a31);
+    a31=(a15*a30);
+    a33=(a33-a31);
+    a32=(a32+a33);
+    a32=(a08*a32);
+    a13=(a15*a13);
+    a30=(a08*a30);
+    a13=(a13+a30);
+    a14=hx_sq(a14);
+    a16=hx_sq(a16);
+    a14=(a14+a16);
+    a14=(a19*a14);
+    a13=(a13-a14);
+    a13=(a15*a13);
+    a32=(a32+a13);
+    a32=(a26*a32);
+    a13=a3[2 * 6 + l];
+    a14=(a05*a13);
+    a24=(a24*a21);
+    a25=(a25*a22);
+    a24=(a24+a25);
+    a25=(a02*a24);
+    a14=(a14+a25);
+    a34=(a34*a14);
+    a11=(a11*a00);
+    a06=(a06*a07);
+    a03=(a03*a06);
+    a11=(a11+a03);
+    a34=(a34+a11);
+    a28=(a28*a33);
+    a12=(a12*a17);
+    a18=(a18*a29);
+    a12=(a12-a18);
+    a00=(a00+a06);
+    a00=(a26*a00);
+    a14=(a14+a00);
+    a08=(a08*a14);
+    a13=(a13*a02);
+    a05=(a05*a24);
+    a13=(a13-a05);
+    a04=hx_sq(a04);
+    a07=hx_sq(a07);
+    a04=(a04+a07);
+    a26=(a26*a04);
+    a13=(a13-a26);
+    a15=(a15*a13);
+    a08=(a08-a15);
+    a19=(a19*a08);
+    a12=(a12+a19);
+    a28=(a28+a12);
+    a34=(a34+a28);
+    a32=(a32+a34);
+    r0[1 * 6 + l]=a32;
+    a32=2.0000000000000001e-04;
+    a32=(a32*a10);
+    a32=(a32+a28);
+    r0[2 * 6 + l]=a32;
   }
 }
 

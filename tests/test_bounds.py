@@ -19,7 +19,7 @@ from hexgen.emit.bounds import free_input_exponent, max_log2
 
 HX_OK, HX_ERR_NONFINITE_OUTPUT = 0, 6
 LIMITED = ["hx_leg_jdot_qd", "hx_leg_kinetic_energy", "hx_leg_bias", "hx_leg_inverse_dynamics", "hx_leg_kinematics",
-           "hx_robot_kinematics", "hx_leg_model", "hx_robot_model", "hx_robot_inverse_dynamics",
+           "hx_robot_kinematics", "hx_leg_model", "hx_robot_model", "hx_robot_inverse_dynamics", "hx_legs_inverse_dynamics",
            "hx_robot_inverse_dynamics_unloaded"]
 
 

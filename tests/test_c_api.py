@@ -171,6 +171,31 @@ def test_fused_kinematics_against_the_reference(any_robot):
     assert status == HX_ERR_LEG_INDEX and not out.any()
 
 
+def test_all_legs_inverse_dynamics_against_the_reference(any_robot):
+    """hx_legs_inverse_dynamics (the legs as lanes of one kernel when they share a model) gives every leg's
+    NumPy Newton-Euler torques, loaded and unloaded feet mixed, and agrees with hx_leg_inverse_dynamics."""
+    from hexgen.check.reference import LegReference
+    robot, _, lib = any_robot
+    rng = np.random.default_rng(11)
+    n, L = robot.leg_dof, robot.num_legs
+    g = np.array([0.4, -0.3, -9.81])
+    for trial in range(5):
+        Q, QD, QDD = rng.uniform(-1, 1, n * L), rng.normal(0, 2, n * L), rng.normal(0, 5, n * L)
+        F = rng.normal(0, 20, 3 * L)
+        F[3 * (trial % L):3 * (trial % L) + 3] = 0.0          # one swing leg
+        status, (tau,) = lib.call("hx_legs_inverse_dynamics", Q, QD, QDD, g, F)
+        assert status == HX_OK
+        for j, leg in enumerate(robot.legs):
+            s = slice(j * n, (j + 1) * n)
+            want = LegReference(leg).inverse_dynamics(Q[s], QD[s], QDD[s], g, F[3 * j:3 * j + 3])
+            assert np.allclose(tau[s], want, rtol=1e-12, atol=1e-12 * (1 + np.abs(want).max())), (trial, j)
+            _, (single,) = lib.call("hx_leg_inverse_dynamics", j, Q[s], QD[s], QDD[s], g, F[3 * j:3 * j + 3])
+            assert np.allclose(tau[s], single, rtol=1e-13, atol=1e-13 * (1 + np.abs(single).max())), (trial, j)
+    F[0] = np.nan
+    status, (tau,) = lib.call("hx_legs_inverse_dynamics", Q, QD, QDD, g, F)
+    assert status == HX_ERR_NONFINITE_INPUT and not tau.any()
+
+
 def test_inverse_dynamics_of_an_unloaded_foot(any_robot):
     """f = 0 (either sign of zero) takes the kernel without the foot-force terms; it must give the
     reference's torques, and a force of one subnormal (the loaded kernel) must agree with it."""

@@ -124,6 +124,7 @@ class HexgenLibrary(RegressorCalls):
             "hx_leg_ik": (True, (3,), (n,)),
             "hx_robot_inverse_dynamics": (False, (n * L, n * L, n * L, 3 * L, 3, 3, 3, 3), (n * L, 6)),
             "hx_robot_inverse_dynamics_unloaded": (False, (n * L, n * L, n * L, 3, 3, 3, 3), (n * L, 6)),
+            "hx_legs_inverse_dynamics": (False, (n * L, n * L, n * L, 3, 3 * L), (n * L,)),
             "hx_leg_kinematics": (True, (n, n), (self._kinematics_size,)),
             "hx_robot_kinematics": (False, (n * L, n * L), (self._kinematics_size * L,)),
             "hx_leg_model": (True, (n, n, 3), (self._model_size,)),

@@ -94,9 +94,11 @@ def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, p
         progress(f"emitting {len(fns)} kernels of '{model.name}'")
         kernels.extend(_spec(fn, f"hxk_{model.name}_{fn.name}", model.name, precision) for fn in fns)
         if len(robot.leg_models) == 1 and robot.num_legs > 1:
-            # every leg has this model: the fused kinematics of all legs at once, vectorised across legs
-            kin = next(fn for fn in fns if fn.name == "kinematics")
-            kernels.append(_spec(kin, f"hxk_{model.name}_kinematics_lanes", model.name, precision, robot.num_legs))
+            # every leg has this model: the fused kinematics and the inverse dynamics of all legs at once,
+            # vectorised across legs (hx_robot_kinematics, hx_legs_inverse_dynamics)
+            for kind in ("kinematics", "inverse_dynamics"):
+                fn = next(fn for fn in fns if fn.name == kind)
+                kernels.append(_spec(fn, f"hxk_{model.name}_{kind}_lanes", model.name, precision, robot.num_legs))
         t2 = time.perf_counter()
         t_sym, t_emit = t_sym + t1 - t0, t_emit + t2 - t1
         why = supports_analytic_ik(model)

@@ -23,7 +23,7 @@ from .regressor_context import regressor_context
 KERNEL_ORDER = ("fk", "jacobian", "jdot_qd", "mass_matrix", "kinetic_energy", "bias", "inverse_dynamics",
                 "inverse_dynamics_free", "forward_dynamics", "kinematics", "model", "ik")
 # kinds whose kernels one public wrapper calls (its entry and exit checks must hold for all of them)
-WRAPPER_KINDS = {"inverse_dynamics": ("inverse_dynamics", "inverse_dynamics_free"),
+WRAPPER_KINDS = {"inverse_dynamics": ("inverse_dynamics", "inverse_dynamics_free", "inverse_dynamics_lanes"),
                  "kinematics": ("kinematics", "kinematics_lanes"),
                  "robot_inverse_dynamics": ("robot_inverse_dynamics", "robot_inverse_dynamics_unloaded")}
 
@@ -166,6 +166,7 @@ def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: li
         "kernels": kernels,
         "robot_kernel": next(k for k in kernels if k.kind == "robot_inverse_dynamics"),
         "lanes_kinematics": next((k for k in kernels if k.kind == "kinematics_lanes"), None),
+        "lanes_inverse_dynamics": next((k for k in kernels if k.kind == "inverse_dynamics_lanes"), None),
         "robot_kernel_unloaded": next(k for k in kernels if k.kind == "robot_inverse_dynamics_unloaded"),
         "unsupported_ik": unsupported_ik,
         "real": real,
