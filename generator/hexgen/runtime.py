@@ -124,12 +124,13 @@ class HexgenLibrary(RegressorCalls):
             "hx_leg_ik": (True, (3,), (n,)),
             "hx_robot_inverse_dynamics": (False, (n * L, n * L, n * L, 3 * L, 3, 3, 3, 3), (n * L, 6)),
             "hx_robot_inverse_dynamics_unloaded": (False, (n * L, n * L, n * L, 3, 3, 3, 3), (n * L, 6)),
-            "hx_legs_inverse_dynamics": (False, (n * L, n * L, n * L, 3, 3 * L), (n * L,)),
             "hx_leg_kinematics": (True, (n, n), (self._kinematics_size,)),
             "hx_robot_kinematics": (False, (n * L, n * L), (self._kinematics_size * L,)),
             "hx_leg_model": (True, (n, n, 3), (self._model_size,)),
             "hx_robot_model": (False, (n * L, n * L, 3), (self._model_size * L,)),
         }
+        if hasattr(self._lib, "hx_legs_inverse_dynamics"):   # absent from folders generated before 2026-12-15
+            self._signatures["hx_legs_inverse_dynamics"] = (False, (n * L, n * L, n * L, 3, 3 * L), (n * L,))
         self._register_regressors(info)
         self._fdp_input, self._fdp_output = _fdp_structs(L, n * L, real)
         self._lib.hx_fdp_workspace_bytes.restype = ctypes.c_ulong
