@@ -55,6 +55,10 @@ inline int leg_forward_dynamics(int leg, const LegVector &q, const LegVector &qd
   return hx_leg_forward_dynamics(leg, q.data(), qd.data(), tau.data(), g.data(), f.data(), qdd.data());
 }
 inline int leg_ik(int leg, const Vector3 &p, LegVector &q) { return hx_leg_ik(leg, p.data(), q.data()); }
+inline int legs_inverse_dynamics(const JointVector &q, const JointVector &qd, const JointVector &qdd, const Vector3 &g,
+                                 const FootForces &f, JointVector &tau) {
+  return hx_legs_inverse_dynamics(q.data(), qd.data(), qdd.data(), g.data(), f.data(), tau.data());
+}
 inline int robot_inverse_dynamics(const JointVector &q, const JointVector &qd, const JointVector &qdd,
                                   const FootForces &f, const Vector3 &g, const Vector3 &omega,
                                   const Vector3 &domega, const Vector3 &accel, JointVector &tau, Wrench &wrench) {
