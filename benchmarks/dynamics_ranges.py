@@ -10,20 +10,14 @@ ratio to hexgen's median of the same run, as min-max over the runs, and the comp
 
 from __future__ import annotations
 
-import json
 import sys
-from pathlib import Path
+
+from run_ranges import main, span
 
 FUNCTIONS = ("leg_inverse_dynamics", "leg_mass_matrix", "leg_forward_dynamics", "robot_inverse_dynamics",
              "leg_inverse_dynamics_loaded", "legs_inverse_dynamics", "robot_kinematics_fused", "robot_model_fused")
 CONTENDERS = ("pinocchio_cg", "pinocchio_cg_local", "pinocchio_cg_sincos", "pinocchio_cg_local_sincos",
               "pinocchio_casadi", "pinocchio_casadi_local", "pinocchio", "hexgen_leg_by_leg")
-
-
-def _span(values, fmt="{:.0f}", suffix=""):
-    lo, hi = min(values), max(values)
-    a, b = fmt.format(lo), fmt.format(hi)
-    return (a if a == b else f"{a}–{b}") + suffix
 
 
 def ranges(runs: list[list[dict]]) -> list[str]:
@@ -35,27 +29,18 @@ def ranges(runs: list[list[dict]]) -> list[str]:
             continue
         hx = [b[("hexgen", fn)] for b in by]
         ops = hx[0].get("ops", {})
-        lines.append(f"| {fn} | hexgen | {_span([r['median_ns'] for r in hx])} | 1 | "
-                     f"{_span([r['p99_ns'] / r['median_ns'] for r in hx], '{:.2f}')} | {ops.get('arith', '')} |")
+        lines.append(f"| {fn} | hexgen | {span([r['median_ns'] for r in hx], '{:.0f}')} | 1 | "
+                     f"{span([r['p99_ns'] / r['median_ns'] for r in hx], '{:.2f}')} | {ops.get('arith', '')} |")
         for c in CONTENDERS:
             if not all((c, fn) in b for b in by):
                 continue
             rs = [b[(c, fn)] for b in by]
             ratio = [r["median_ns"] / h["median_ns"] for r, h in zip(rs, hx)]
             ops = rs[0].get("ops", {})
-            lines.append(f"| | {c} | {_span([r['median_ns'] for r in rs])} | {_span(ratio, '{:.2f}', '×')} | "
-                         f"{_span([r['p99_ns'] / r['median_ns'] for r in rs], '{:.2f}')} | {ops.get('arith', '')} |")
+            lines.append(f"| | {c} | {span([r['median_ns'] for r in rs], '{:.0f}')} | {span(ratio, '{:.2f}', '×')} | "
+                         f"{span([r['p99_ns'] / r['median_ns'] for r in rs], '{:.2f}')} | {ops.get('arith', '')} |")
     return lines
 
 
-def main() -> int:
-    if len(sys.argv) < 2:
-        print(__doc__, file=sys.stderr)
-        return 2
-    runs = [json.loads(Path(p).read_text()) for p in sys.argv[1:]]
-    print("\n".join(ranges(runs)))
-    return 0
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(ranges, __doc__))

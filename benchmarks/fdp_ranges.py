@@ -9,17 +9,12 @@ warm-started the same way to it, and the warm hits, as min-max over the runs. Pr
 
 from __future__ import annotations
 
-import json
 import sys
-from pathlib import Path
+
+from run_ranges import main, span
 
 CONTENDERS = ("hexgen_double_J", "hexgen_double_J_warm_prev", "hexgen_double_J_warm_same", "hexgen_double",
               "hexgen_double_warm_prev", "hexgen_double_warm_same", "daqp", "daqp_warm_prev", "daqp_warm_same")
-
-
-def _span(values, fmt="{:.2f}", suffix=""):
-    a, b = fmt.format(min(values)), fmt.format(max(values))
-    return (a if a == b else f"{a}–{b}") + suffix
 
 
 def ranges(runs: list[list[dict]]) -> list[str]:
@@ -37,20 +32,12 @@ def ranges(runs: list[list[dict]]) -> list[str]:
                 cold = [b[(family, problem, "daqp")]["median_ns"] / r["median_ns"] for b, r in zip(by, rs)]
                 warm = [b[(family, problem, "daqp" + mode)]["median_ns"] / r["median_ns"] for b, r in zip(by, rs)]
                 hits = [r.get("warm_hits", -1) for r in rs]
-                lines.append(f"| {family} | {problem} | {c} | {_span([r['median_ns'] / 1e3 for r in rs])} | "
-                             f"{_span([r['p99_ns'] / r['median_ns'] for r in rs])} | {_span(cold, suffix='×')} | "
-                             f"{_span(warm, suffix='×') if mode else '—'} | "
-                             f"{_span(hits, '{:.0f}') + ' / ' + str(rs[0]['instances']) if mode else '—'} |")
+                lines.append(f"| {family} | {problem} | {c} | {span([r['median_ns'] / 1e3 for r in rs])} | "
+                             f"{span([r['p99_ns'] / r['median_ns'] for r in rs])} | {span(cold, suffix='×')} | "
+                             f"{span(warm, suffix='×') if mode else '—'} | "
+                             f"{span(hits, '{:.0f}') + ' / ' + str(rs[0]['instances']) if mode else '—'} |")
     return lines
 
 
-def main() -> int:
-    if len(sys.argv) < 2:
-        print(__doc__, file=sys.stderr)
-        return 2
-    print("\n".join(ranges([json.loads(Path(p).read_text()) for p in sys.argv[1:]])))
-    return 0
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(ranges, __doc__))
