@@ -8,7 +8,8 @@
  * input array of the selected function (missing bytes are zeros), so NaN, +-Inf, huge, subnormal and
  * negative values reach every argument, and leg indices outside 0..HX_NUM_LEGS-1 reach every leg
  * function. The property checked besides the sanitizers: a function that returns HX_OK never returns
- * a non-finite output (abort() otherwise, which libFuzzer reports as a crash).
+ * a non-finite output (abort() otherwise, which libFuzzer reports as a crash). The warm-started force
+ * distribution and control step keep their memory from one input to the next.
  */
 #include <math.h>
 #include <stddef.h>
@@ -24,6 +25,9 @@
 
 static hx_fdp_workspace fdp_work;
 static hx_control_workspace control_work;
+/* warm-start memories carried from input to input: whatever an earlier input left in them must never
+ * make a later call wrong (the warm path keeps a remembered set only if it is optimal) */
+static hx_fdp_warm fdp_warm, control_warm;
 
 static void check(int status, const hx_real *out, int n) {
   int k;
@@ -40,7 +44,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   int which, leg, k;
   size_t count;
   if (size < 2) return 0;
-  which = data[0] % 17;
+  which = data[0] % 20;
   leg = (int)(int8_t)data[1];
   memset(x, 0, sizeof x);
   count = (size - 2) / sizeof(double);
@@ -77,7 +81,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       check(hx_robot_inverse_dynamics(x, x + N, x + 2 * N, x + 3 * N, x + 3 * N + L, x + 3 * N + L + 3,
                                       x + 3 * N + L + 6, x + 3 * N + L + 9, out, out + N), out, N + 6);
       break;
-    case 12: {
+    case 17: check(hx_legs_inverse_dynamics(x, x + N, x + 2 * N, x + 3 * N, x + 3 * N + 3, out), out, N); break;
+    case 12:
+    case 18: {
       hx_fdp_input in;
       hx_fdp_output res;
       in.contact_mask = (unsigned)data[1];
@@ -95,7 +101,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       in.weights = (data[1] & 0x10) ? x + 140 : NULL;
       in.sides = (int)(data[1] % 10);
       in.f_min = x[3 + 2 * L + N + 6];
-      if (hx_fdp_solve(&in, &res, &fdp_work) == HX_OK) check(HX_OK, res.f, L);
+      if ((which == 18 ? hx_fdp_solve_warm(&in, &res, &fdp_work, &fdp_warm) : hx_fdp_solve(&in, &res, &fdp_work)) == HX_OK)
+        check(HX_OK, res.f, L);
       break;
     }
     default: {
@@ -111,7 +118,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       in.tau_max = (data[1] & 0x40) ? x + 221 : NULL;
       in.sides = (int)(data[1] % 10); in.f_min = x[240]; in.damping = x[241]; in.platform_servo = data[1] & 1;
       in.q_posture = (data[1] & 0x20) ? x + 150 : NULL; in.posture_kp = x[242]; in.posture_kv = x[243];
-      status = hx_control_step(&in, &res, &control_work);
+      status = which == 19 ? hx_control_step_warm(&in, &res, &control_work, &control_warm)
+                           : hx_control_step(&in, &res, &control_work);
       /* every status but the fatal ones leaves torques to apply: they must be finite */
       if (status != HX_ERR_NULL && status != HX_ERR_NONFINITE_INPUT && status != HX_ERR_BAD_PARAMETER &&
           status != HX_ERR_NONFINITE_OUTPUT) check(HX_OK, res.tau, N);
