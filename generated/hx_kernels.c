@@ -1802,35 +1802,37 @@ int hxk_paper_leg_regressor(const hx_real **arg, hx_real **res) {
  * at once: entry i of a port for leg l at [i * 6 + l]. The statements are those of the one-leg kernel,
  * so every leg's result is bit for bit that kernel's; the loop over the legs has no control flow, and the
  * compiler vectorises it across legs. 101 ops: 32 add/sub, 66 mul, 0 div, 3 neg, 0 trig, 0 sqrt per leg.
- *   in  a0 cs       [6 x 6] cos(q_i) then sin(q_i) of the joint angles (the wrapper evaluates them)
- *   in  a1 qd       [3 x 6] joint rates (rad/s)
- *   out r0 p        [3 x 6] contact point, mount frame (m)
- *   out r1 J        [9 x 6] mount frame (m/rad)
- *   out r2 a        [3 x 6] Jdot qd, mount frame (m/s^2)
+ *   in  in0 cs       [6 x 6] cos(q_i) then sin(q_i) of the joint angles (the wrapper evaluates them)
+ *   in  in1 qd       [3 x 6] joint rates (rad/s)
+ *   out out0 p        [3 x 6] contact point, mount frame (m)
+ *   out out1 J        [9 x 6] mount frame (m/rad)
+ *   out out2 a        [3 x 6] Jdot qd, mount frame (m/s^2)
  */
-void hxk_paper_leg_kinematics_lanes(const hx_real *HX_RESTRICT a0, const hx_real *HX_RESTRICT a1, hx_real *HX_RESTRICT r0, hx_real *HX_RESTRICT r1, hx_real *HX_RESTRICT r2) {
+void hxk_paper_leg_kinematics_lanes(const hx_real *HX_RESTRICT in0, const hx_real *HX_RESTRICT in1, hx_real *HX_RESTRICT out0, hx_real *HX_RESTRICT out1, hx_real *HX_RESTRICT out2) {
   int l;
+  (void)in0; /* a port the statements may not read (e.g. a one-joint leg's) */
+  (void)in1; /* a port the statements may not read (e.g. a one-joint leg's) */
   for (l = 0; l < 6; ++l) {
     hx_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
     hx_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
     hx_real a24;
     a00=2.0000000000000001e-01;
-    a01=a0[0 * 6 + l];
-    a02=a0[1 * 6 + l];
+    a01=in0[0 * 6 + l];
+    a02=in0[1 * 6 + l];
     a03=(a01*a02);
     a04=(a00*a03);
     a05=2.9999999999999999e-01;
-    a06=a0[2 * 6 + l];
+    a06=in0[2 * 6 + l];
     a07=(a06*a03);
-    a08=a0[5 * 6 + l];
-    a09=a0[4 * 6 + l];
+    a08=in0[5 * 6 + l];
+    a09=in0[4 * 6 + l];
     a10=(a01*a09);
     a11=(a08*a10);
     a07=(a07-a11);
     a11=(a05*a07);
     a04=(a04+a11);
-    r0[0 * 6 + l]=a04;
-    a12=a0[3 * 6 + l];
+    out0[0 * 6 + l]=a04;
+    a12=in0[3 * 6 + l];
     a13=(a02*a12);
     a14=(a00*a13);
     a15=(a06*a13);
@@ -1839,7 +1841,7 @@ void hxk_paper_leg_kinematics_lanes(const hx_real *HX_RESTRICT a0, const hx_real
     a15=(a15-a17);
     a17=(a05*a15);
     a14=(a14+a17);
-    r0[1 * 6 + l]=a14;
+    out0[1 * 6 + l]=a14;
     a18=-5.0000000000000003e-02;
     a19=(a00*a09);
     a18=(a18-a19);
@@ -1848,47 +1850,47 @@ void hxk_paper_leg_kinematics_lanes(const hx_real *HX_RESTRICT a0, const hx_real
     a19=(a19+a20);
     a20=(a05*a19);
     a20=(a18-a20);
-    r0[2 * 6 + l]=a20;
+    out0[2 * 6 + l]=a20;
     a21=(-a14);
-    r1[0 * 6 + l]=a21;
+    out1[0 * 6 + l]=a21;
     a21=5.0000000000000003e-02;
     a21=(a21+a20);
     a22=(a01*a21);
-    r1[1 * 6 + l]=a22;
+    out1[1 * 6 + l]=a22;
     a20=(a20-a18);
     a18=(a01*a20);
-    r1[2 * 6 + l]=a18;
-    r1[3 * 6 + l]=a04;
+    out1[2 * 6 + l]=a18;
+    out1[3 * 6 + l]=a04;
     a21=(a12*a21);
-    r1[4 * 6 + l]=a21;
+    out1[4 * 6 + l]=a21;
     a20=(a12*a20);
-    r1[5 * 6 + l]=a20;
+    out1[5 * 6 + l]=a20;
     a20=0.;
-    r1[6 * 6 + l]=a20;
+    out1[6 * 6 + l]=a20;
     a04=(a01*a04);
     a14=(a12*a14);
     a04=(a04+a14);
     a04=(-a04);
-    r1[7 * 6 + l]=a04;
+    out1[7 * 6 + l]=a04;
     a11=(a01*a11);
     a17=(a12*a17);
     a11=(a11+a17);
     a11=(-a11);
-    r1[8 * 6 + l]=a11;
-    a11=a1[0 * 6 + l];
+    out1[8 * 6 + l]=a11;
+    a11=in1[0 * 6 + l];
     a17=(a02*a11);
     a11=(a11*a09);
     a04=(a08*a11);
     a14=(a17*a04);
     a14=(a00*a14);
-    a20=a1[1 * 6 + l];
+    a20=in1[1 * 6 + l];
     a21=hx_sq(a20);
     a18=hx_sq(a17);
     a21=(a21+a18);
     a21=(a00*a21);
     a18=(a06*a21);
     a14=(a14-a18);
-    a18=a1[2 * 6 + l];
+    a18=in1[2 * 6 + l];
     a22=(a20+a18);
     a23=hx_sq(a22);
     a24=(a06*a17);
@@ -1928,7 +1930,7 @@ void hxk_paper_leg_kinematics_lanes(const hx_real *HX_RESTRICT a0, const hx_real
     a10=(a10+a05);
     a12=(a12*a10);
     a07=(a07+a12);
-    r2[0 * 6 + l]=a07;
+    out2[0 * 6 + l]=a07;
     a15=(a15*a14);
     a16=(a06*a16);
     a13=(a08*a13);
@@ -1937,14 +1939,14 @@ void hxk_paper_leg_kinematics_lanes(const hx_real *HX_RESTRICT a0, const hx_real
     a15=(a15-a16);
     a01=(a01*a10);
     a15=(a15-a01);
-    r2[1 * 6 + l]=a15;
+    out2[1 * 6 + l]=a15;
     a09=(a09*a08);
     a02=(a02*a06);
     a09=(a09-a02);
     a09=(a09*a00);
     a19=(a19*a14);
     a09=(a09-a19);
-    r2[2 * 6 + l]=a09;
+    out2[2 * 6 + l]=a09;
   }
 }
 
@@ -1953,27 +1955,32 @@ void hxk_paper_leg_kinematics_lanes(const hx_real *HX_RESTRICT a0, const hx_real
  * at once: entry i of a port for leg l at [i * 6 + l]. The statements are those of the one-leg kernel,
  * so every leg's result is bit for bit that kernel's; the loop over the legs has no control flow, and the
  * compiler vectorises it across legs. 134 ops: 54 add/sub, 80 mul, 0 div, 0 neg, 0 trig, 0 sqrt per leg.
- *   in  a0 cs       [6 x 6] cos(q_i) then sin(q_i) of the joint angles (the wrapper evaluates them)
- *   in  a1 qd       [3 x 6] joint rates (rad/s)
- *   in  a2 qdd      [3 x 6] rad/s^2
- *   in  a3 g        [3 x 6] gravity acceleration, mount frame (m/s^2)
- *   in  a4 f        [3 x 6] ground reaction force ON the foot, mount frame (N)
- *   out r0 tau      [3 x 6] N*m
+ *   in  in0 cs       [6 x 6] cos(q_i) then sin(q_i) of the joint angles (the wrapper evaluates them)
+ *   in  in1 qd       [3 x 6] joint rates (rad/s)
+ *   in  in2 qdd      [3 x 6] rad/s^2
+ *   in  in3 g        [3 x 6] gravity acceleration, mount frame (m/s^2)
+ *   in  in4 f        [3 x 6] ground reaction force ON the foot, mount frame (N)
+ *   out out0 tau      [3 x 6] N*m
  */
-void hxk_paper_leg_inverse_dynamics_lanes(const hx_real *HX_RESTRICT a0, const hx_real *HX_RESTRICT a1, const hx_real *HX_RESTRICT a2, const hx_real *HX_RESTRICT a3, const hx_real *HX_RESTRICT a4, hx_real *HX_RESTRICT r0) {
+void hxk_paper_leg_inverse_dynamics_lanes(const hx_real *HX_RESTRICT in0, const hx_real *HX_RESTRICT in1, const hx_real *HX_RESTRICT in2, const hx_real *HX_RESTRICT in3, const hx_real *HX_RESTRICT in4, hx_real *HX_RESTRICT out0) {
   int l;
+  (void)in0; /* a port the statements may not read (e.g. a one-joint leg's) */
+  (void)in1; /* a port the statements may not read (e.g. a one-joint leg's) */
+  (void)in2; /* a port the statements may not read (e.g. a one-joint leg's) */
+  (void)in3; /* a port the statements may not read (e.g. a one-joint leg's) */
+  (void)in4; /* a port the statements may not read (e.g. a one-joint leg's) */
   for (l = 0; l < 6; ++l) {
     hx_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
     hx_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
     hx_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
     a00=3.1689999999999999e-03;
-    a01=a2[0 * 6 + l];
+    a01=in2[0 * 6 + l];
     a00=(a00*a01);
-    a02=a0[4 * 6 + l];
+    a02=in0[4 * 6 + l];
     a03=1.9189999999999999e-03;
-    a04=a1[1 * 6 + l];
-    a05=a0[1 * 6 + l];
-    a06=a1[0 * 6 + l];
+    a04=in1[1 * 6 + l];
+    a05=in0[1 * 6 + l];
+    a06=in1[0 * 6 + l];
     a07=(a05*a06);
     a08=(a04*a07);
     a09=(a01*a02);
@@ -1982,11 +1989,11 @@ void hxk_paper_leg_inverse_dynamics_lanes(const hx_real *HX_RESTRICT a0, const h
     a11=2.1329999999999999e-03;
     a08=(a11*a08);
     a10=(a10-a08);
-    a08=a0[2 * 6 + l];
+    a08=in0[2 * 6 + l];
     a12=6.8000000000000005e-04;
-    a13=a1[2 * 6 + l];
+    a13=in1[2 * 6 + l];
     a14=(a04+a13);
-    a15=a0[5 * 6 + l];
+    a15=in0[5 * 6 + l];
     a06=(a06*a02);
     a16=(a15*a06);
     a17=(a08*a07);
@@ -2007,11 +2014,11 @@ void hxk_paper_leg_inverse_dynamics_lanes(const hx_real *HX_RESTRICT a0, const h
     a19=(a08*a17);
     a10=(a10+a19);
     a19=4.4999999999999997e-03;
-    a21=a3[0 * 6 + l];
-    a22=a0[3 * 6 + l];
+    a21=in3[0 * 6 + l];
+    a22=in0[3 * 6 + l];
     a23=(a21*a22);
-    a24=a0[0 * 6 + l];
-    a25=a3[1 * 6 + l];
+    a24=in0[0 * 6 + l];
+    a25=in3[1 * 6 + l];
     a26=(a24*a25);
     a23=(a23-a26);
     a26=2.0000000000000001e-01;
@@ -2027,9 +2034,9 @@ void hxk_paper_leg_inverse_dynamics_lanes(const hx_real *HX_RESTRICT a0, const h
     a28=(a28*a30);
     a27=(a27-a28);
     a28=2.9999999999999999e-01;
-    a31=a4[0 * 6 + l];
+    a31=in4[0 * 6 + l];
     a32=(a31*a22);
-    a33=a4[1 * 6 + l];
+    a33=in4[1 * 6 + l];
     a34=(a24*a33);
     a32=(a32-a34);
     a34=(a28*a32);
@@ -2059,14 +2066,14 @@ void hxk_paper_leg_inverse_dynamics_lanes(const hx_real *HX_RESTRICT a0, const h
     a17=(a05*a17);
     a10=(a10+a17);
     a00=(a00-a10);
-    r0[0 * 6 + l]=a00;
-    a00=a2[1 * 6 + l];
-    a10=a2[2 * 6 + l];
+    out0[0 * 6 + l]=a00;
+    a00=in2[1 * 6 + l];
+    a10=in2[2 * 6 + l];
     a17=(a00+a10);
     a29=(a16*a29);
     a32=(a17-a29);
     a32=(a19*a32);
-    a30=a4[2 * 6 + l];
+    a30=in4[2 * 6 + l];
     a13=(a05*a30);
     a31=(a24*a31);
     a33=(a33*a22);
@@ -2092,7 +2099,7 @@ void hxk_paper_leg_inverse_dynamics_lanes(const hx_real *HX_RESTRICT a0, const h
     a13=(a15*a13);
     a32=(a32+a13);
     a32=(a26*a32);
-    a13=a3[2 * 6 + l];
+    a13=in3[2 * 6 + l];
     a14=(a05*a13);
     a24=(a24*a21);
     a25=(a25*a22);
@@ -2128,11 +2135,11 @@ void hxk_paper_leg_inverse_dynamics_lanes(const hx_real *HX_RESTRICT a0, const h
     a28=(a28+a12);
     a34=(a34+a28);
     a32=(a32+a34);
-    r0[1 * 6 + l]=a32;
+    out0[1 * 6 + l]=a32;
     a32=2.0000000000000001e-04;
     a32=(a32*a10);
     a32=(a32+a28);
-    r0[2 * 6 + l]=a32;
+    out0[2 * 6 + l]=a32;
   }
 }
 

@@ -40,10 +40,10 @@ int hxk_paper_leg_kinematics(const hx_real **arg, hx_real **res);  /* 101 ops */
 int hxk_paper_leg_model(const hx_real **arg, hx_real **res);  /* 180 ops */
 int hxk_paper_leg_ik(const hx_real **arg, hx_real **res);  /* 42 ops */
 int hxk_paper_leg_regressor(const hx_real **arg, hx_real **res);  /* 180 ops */
-/* 6 legs at once: entry i of port k for leg l at a<k>[i * 6 + l] / r<k>[...] */
-void hxk_paper_leg_kinematics_lanes(const hx_real *HX_RESTRICT a0, const hx_real *HX_RESTRICT a1, hx_real *HX_RESTRICT r0, hx_real *HX_RESTRICT r1, hx_real *HX_RESTRICT r2);  /* 101 ops per leg */
-/* 6 legs at once: entry i of port k for leg l at a<k>[i * 6 + l] / r<k>[...] */
-void hxk_paper_leg_inverse_dynamics_lanes(const hx_real *HX_RESTRICT a0, const hx_real *HX_RESTRICT a1, const hx_real *HX_RESTRICT a2, const hx_real *HX_RESTRICT a3, const hx_real *HX_RESTRICT a4, hx_real *HX_RESTRICT r0);  /* 134 ops per leg */
+/* 6 legs at once: entry i of port k for leg l at in<k>[i * 6 + l] / out<k>[...] */
+void hxk_paper_leg_kinematics_lanes(const hx_real *HX_RESTRICT in0, const hx_real *HX_RESTRICT in1, hx_real *HX_RESTRICT out0, hx_real *HX_RESTRICT out1, hx_real *HX_RESTRICT out2);  /* 101 ops per leg */
+/* 6 legs at once: entry i of port k for leg l at in<k>[i * 6 + l] / out<k>[...] */
+void hxk_paper_leg_inverse_dynamics_lanes(const hx_real *HX_RESTRICT in0, const hx_real *HX_RESTRICT in1, const hx_real *HX_RESTRICT in2, const hx_real *HX_RESTRICT in3, const hx_real *HX_RESTRICT in4, hx_real *HX_RESTRICT out0);  /* 134 ops per leg */
 int hxk_robot_inverse_dynamics(const hx_real **arg, hx_real **res);  /* 1616 ops */
 int hxk_robot_inverse_dynamics_unloaded(const hx_real **arg, hx_real **res);  /* 1465 ops */
 int hxk_robot_regressor(const hx_real **arg, hx_real **res);  /* 3244 ops */

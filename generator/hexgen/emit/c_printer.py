@@ -105,11 +105,12 @@ _LANE_RES = re.compile(r"res\[(\d+)\]\[(\d+)\]=")
 
 def lanes_body(body: str, lanes: int) -> str:
     """A kernel body (kernel_body) for ``lanes`` evaluations at once, lane l's entry i of port k at
-    a<k>[i * lanes + l] (inputs) and r<k>[...] (outputs): the statements unchanged, so that every lane
+    in<k>[i * lanes + l] (inputs) and out<k>[...] (outputs; CasADi's locals are a0, a1, ..., so the
+    ports cannot be named a<k>): the statements unchanged, so that every lane
     computes bit for bit what the one-lane kernel computes; the caller wraps them in a loop over l, which
     the compiler vectorises across lanes (the statements have no control flow)."""
-    body = _LANE_ARG.sub(lambda m: f"a{m.group(1)}[{m.group(2)} * {lanes} + l]", body)
-    return _LANE_RES.sub(lambda m: f"r{m.group(1)}[{m.group(2)} * {lanes} + l]=", body)
+    body = _LANE_ARG.sub(lambda m: f"in{m.group(1)}[{m.group(2)} * {lanes} + l]", body)
+    return _LANE_RES.sub(lambda m: f"out{m.group(1)}[{m.group(2)} * {lanes} + l]=", body)
 
 
 def c_literal(x: float, real: str = "double") -> str:
