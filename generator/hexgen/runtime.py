@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from .runtime_regressor import RegressorCalls
-from .runtime_warm import FdpWarmStart
+from .runtime_warm import WarmStartCalls
 
 class HexgenStatusError(RuntimeError):
     def __init__(self, function: str, status: int, message: str):
@@ -92,7 +92,7 @@ class ControlResult:
         self.fdp_iterations = int(out.fdp_iterations)
 
 
-class HexgenLibrary(RegressorCalls):
+class HexgenLibrary(RegressorCalls, WarmStartCalls):
     """One loaded build of a generated model."""
 
     def __init__(self, library: str | Path, manifest: str | Path):
@@ -144,11 +144,6 @@ class HexgenLibrary(RegressorCalls):
             fn = getattr(self._lib, name)
             fn.restype = ctypes.c_int
             fn.argtypes = ([ctypes.c_int] if has_leg else []) + [self._ptr] * (len(ins) + len(outs))
-
-    def fdp_warm_start(self) -> FdpWarmStart:
-        """A zeroed hx_fdp_warm for fdp_solve(warm=...) / control_step(warm=...)."""
-        L, n = self.num_legs, self.leg_dof
-        return FdpWarmStart(self._lib, 6 + L * (8 + 1 + 2 * n))   # HX_QP_MAX_M with HX_FDP_MAX_SIDES = 8
 
     def status_string(self, status: int) -> str:
         return self._lib.hx_status_string(status).decode()

@@ -1,4 +1,5 @@
-"""The warm-start memory of hx_fdp_solve_warm / hx_control_step_warm (hx_fdp.h) for the ctypes harness."""
+"""The warm-start memory of hx_fdp_solve_warm / hx_control_step_warm (hx_fdp.h) for the ctypes harness,
+mixed into runtime.HexgenLibrary (WarmStartCalls)."""
 
 from __future__ import annotations
 
@@ -29,3 +30,12 @@ class FdpWarmStart:
     @property
     def active_rows(self) -> list[int]:
         return list(self.state.rows[:self.state.count])
+
+
+class WarmStartCalls:
+    """Mixed into runtime.HexgenLibrary: a fresh warm-start memory for its fdp_solve / control_step."""
+
+    def fdp_warm_start(self) -> FdpWarmStart:
+        """A zeroed hx_fdp_warm for fdp_solve(warm=...) / control_step(warm=...)."""
+        L, n = self.num_legs, self.leg_dof
+        return FdpWarmStart(self._lib, 6 + L * (8 + 1 + 2 * n))   # HX_QP_MAX_M with HX_FDP_MAX_SIDES = 8
