@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Callable
 
 from ..description.model import Robot
@@ -57,14 +57,19 @@ def _joints_read(f, fn: SymbolicFunction) -> tuple[int, ...]:
     return tuple(sorted(read))
 
 
-def _spec(fn: SymbolicFunction, c_name: str, model: str | None, real: str, lanes: int = 0) -> KernelSpec:
+def _spec(fn: SymbolicFunction, c_name: str, model: str | None, real: str) -> KernelSpec:
     f = to_casadi(fn, c_name)
-    body = kernel_body(f, real)
-    return KernelSpec(c_name, fn.name + ("_lanes" if lanes else ""), fn.doc, model,
+    return KernelSpec(c_name, fn.name, fn.doc, model,
                       tuple(PortSpec(p.name, len(p.entries), p.doc) for p in fn.inputs),
                       tuple(PortSpec(p.name, len(p.entries), p.doc) for p in fn.outputs),
-                      op_count(f), lanes_body(body, lanes) if lanes else body, *_overflow_bounds(f, fn, real),
-                      joints_read=_joints_read(f, fn), lanes=lanes)
+                      op_count(f), kernel_body(f, real), *_overflow_bounds(f, fn, real),
+                      joints_read=_joints_read(f, fn))
+
+
+def _lanes_spec(one: KernelSpec, lanes: int) -> KernelSpec:
+    """The kernel ``one`` for ``lanes`` legs at once: its statements, ports, counts and bounds as they are."""
+    return replace(one, c_name=f"{one.c_name}_lanes", kind=f"{one.kind}_lanes",
+                   body=lanes_body(one.body, lanes), lanes=lanes)
 
 
 def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, precision: str = "double",
@@ -92,13 +97,13 @@ def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, p
         fns.append(regressor)
         t1 = time.perf_counter()
         progress(f"emitting {len(fns)} kernels of '{model.name}'")
-        kernels.extend(_spec(fn, f"hxk_{model.name}_{fn.name}", model.name, precision) for fn in fns)
+        specs = [_spec(fn, f"hxk_{model.name}_{fn.name}", model.name, precision) for fn in fns]
+        kernels.extend(specs)
         if len(robot.leg_models) == 1 and robot.num_legs > 1:
             # every leg has this model: the fused kinematics and the inverse dynamics of all legs at once,
             # vectorised across legs (hx_robot_kinematics, hx_legs_inverse_dynamics)
-            for kind in ("kinematics", "inverse_dynamics"):
-                fn = next(fn for fn in fns if fn.name == kind)
-                kernels.append(_spec(fn, f"hxk_{model.name}_{kind}_lanes", model.name, precision, robot.num_legs))
+            kernels.extend(_lanes_spec(next(k for k in specs if k.kind == kind), robot.num_legs)
+                           for kind in ("kinematics", "inverse_dynamics"))
         t2 = time.perf_counter()
         t_sym, t_emit = t_sym + t1 - t0, t_emit + t2 - t1
         why = supports_analytic_ik(model)

@@ -50,6 +50,15 @@ def forward_pass(prog: Program, chain: Chain, qd, qdd, *, base_omega, base_domeg
     return ws, dws, dvs
 
 
+def body_wrench(body, w, dw, dv) -> tuple[sp.Matrix, sp.Matrix]:
+    """Newton-Euler wrench of a rigid body (paper Eq. 16-17): the force m dv + dw x ms + w x (w x ms) and the
+    moment about its frame origin J dw + w x (J w) + ms x dv; body: a symbolic/inertias.py LinkInertia
+    (inertia J about the origin, first moment ms, mass m), w, dw its angular velocity and acceleration,
+    dv its origin's acceleration minus gravity, all in its frame."""
+    J, ms, m = body.inertia, body.first_moment, body.mass
+    return m * dv + cross(dw, ms) + cross(w, cross(w, ms)), J * dw + cross(w, J * w) + cross(ms, dv)
+
+
 def newton_euler(prog: Program, model: LegModel, chain: Chain, qd, qdd, *, base_omega, base_domega, base_accel,
                  f_env_last: sp.Matrix, include_rotor: bool = True, inertias=None) -> NewtonEulerResult:
     """Joint torques of a leg; base motion as in :func:`forward_pass`.
@@ -65,10 +74,9 @@ def newton_euler(prog: Program, model: LegModel, chain: Chain, qd, qdd, *, base_
                                 base_accel=base_accel)
     F, N = [], []
     for i in range(n):
-        w, dw, dv = ws[i], dws[i], dvs[i]
-        J, ms, m = inertias[i].inertia, inertias[i].first_moment, inertias[i].mass
-        F.append(prog.let_matrix(m * dv + cross(dw, ms) + cross(w, cross(w, ms))))
-        N.append(prog.let_matrix(J * dw + cross(w, J * w) + cross(ms, dv)))
+        force, moment = body_wrench(inertias[i], ws[i], dws[i], dvs[i])
+        F.append(prog.let_matrix(force))
+        N.append(prog.let_matrix(moment))
     f = prog.let_matrix(F[-1] + f_env_last)
     nm = prog.let_matrix(N[-1] + cross(chain.contact_p, f_env_last))
     tau = [None] * n
@@ -92,4 +100,4 @@ def contact_bias_acceleration(prog: Program, chain: Chain, qd) -> sp.Matrix:
     return prog.let_matrix(chain.abs_R[-1] * (dv + cross(dw, pc) + cross(w, cross(w, pc))))
 
 
-__all__ = ["NewtonEulerResult", "contact_bias_acceleration", "forward_pass", "newton_euler", "dot"]
+__all__ = ["NewtonEulerResult", "body_wrench", "contact_bias_acceleration", "forward_pass", "newton_euler", "dot"]

@@ -20,7 +20,7 @@ from ..description.model import Robot
 from .inertias import LinkInertia
 from .kinematics import build_chain, in_last_frame
 from .mdh import constant_part, exact
-from .newton_euler import newton_euler
+from .newton_euler import body_wrench, newton_euler
 from .program import Program, cross
 
 
@@ -51,7 +51,7 @@ def robot_inverse_dynamics(prog: Program, robot: Robot, cq, sq, qd, qdd, f, g, o
         C_on_body = prog.let_matrix(-(R1 * ne.base_moment))
         force_sum += F_on_body
         moment_sum += C_on_body + cross(o1, F_on_body)
-    I0, ms0, m0 = platform.inertia, platform.first_moment, platform.mass   # about the body-frame origin
-    wrench_force = m0 * base_accel + cross(domega, ms0) + cross(omega, cross(omega, ms0)) - force_sum
-    wrench_moment = I0 * domega + cross(omega, I0 * omega) + cross(ms0, base_accel) - moment_sum
+    own_force, own_moment = body_wrench(platform, omega, domega, base_accel)   # about the body-frame origin
+    wrench_force = own_force - force_sum
+    wrench_moment = own_moment - moment_sum
     return taus, sp.Matrix.vstack(wrench_force, wrench_moment).applyfunc(prog.let)
