@@ -242,6 +242,15 @@ int hx_leg_kinematics(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_
   return checked ? hx_leave((hx_real *)out, (int)(sizeof *out / sizeof(hx_real))) : HX_OK;
 }
 
+/* A joint vector, leg-major (leg l's joint i at [l * HX_LEG_DOF + i]), leg-minor: joint i of leg l at
+ * [i * HX_NUM_LEGS + l], the layout of the lanes kernels' inputs. */
+static void hx_leg_minor(const hx_real *v, hx_real *t) {
+  int leg, i;
+  for (leg = 0; leg < HX_NUM_LEGS; ++leg) {
+    for (i = 0; i < HX_LEG_DOF; ++i) t[i * HX_NUM_LEGS + leg] = v[leg * HX_LEG_DOF + i];
+  }
+}
+
 /* The mounts' R and p leg-minor (entry i of leg l at [i][l]), the same literals as hx_mounts. */
 static const hx_real hx_mount_R_lanes[9][HX_NUM_LEGS] = {
   { 0.923076923076923, -0.9230769230769231, 0.0, 0.923076923076923, -0.9230769230769231, 0.0 },
@@ -295,7 +304,7 @@ int hx_robot_kinematics(const hx_real q[HX_NUM_JOINTS], const hx_real qd[HX_NUM_
   const int n_out = (int)(HX_NUM_LEGS * sizeof *out / sizeof(hx_real));
   hx_real qt[HX_NUM_JOINTS], qdt[HX_NUM_JOINTS], cst[2 * HX_NUM_JOINTS];
   hx_real pm[3 * HX_NUM_LEGS], Jm[3 * HX_LEG_DOF * HX_NUM_LEGS], am[3 * HX_NUM_LEGS];
-  int status, leg, i;
+  int status;
   int checked; /* 1 when some input is not below 2^506: the results are then checked */
   if ((hx_real *)out == NULL) return HX_ERR_NULL;
   if ((status = hx_entry_status(0, q == NULL || qd == NULL)) != HX_OK)
@@ -306,12 +315,8 @@ int hx_robot_kinematics(const hx_real q[HX_NUM_JOINTS], const hx_real qd[HX_NUM_
     return hx_fail((hx_real *)out, n_out, HX_ERR_NONFINITE_INPUT);
   /* every leg has the same model: the legs are the lanes of one kernel call (leg-minor copies of the
    * inputs; the cos/sin of the joint-major angles are then the kernel's cs input as they stand) */
-  for (leg = 0; leg < HX_NUM_LEGS; ++leg) {
-    for (i = 0; i < HX_LEG_DOF; ++i) {
-      qt[i * HX_NUM_LEGS + leg] = q[leg * HX_LEG_DOF + i];
-      qdt[i * HX_NUM_LEGS + leg] = qd[leg * HX_LEG_DOF + i];
-    }
-  }
+  hx_leg_minor(q, qt);
+  hx_leg_minor(qd, qdt);
   hx_rt_sincos(qt, HX_NUM_JOINTS, cst);
   hxk_paper_leg_kinematics_lanes(cst, qdt, pm, Jm, am);
   hx_kinematics_to_body_lanes(pm, Jm, am, out);
@@ -512,13 +517,11 @@ int hx_legs_inverse_dynamics(const hx_real q[HX_NUM_JOINTS], const hx_real qd[HX
     return hx_fail(tau, HX_NUM_JOINTS, HX_ERR_NONFINITE_INPUT);
   /* every leg has the same model: the legs are the lanes of one kernel call (inputs leg-minor, gravity
    * and foot force in each leg's mount frame) */
+  hx_leg_minor(q, qt);
+  hx_leg_minor(qd, qdt);
+  hx_leg_minor(qdd, qddt);
   for (leg = 0; leg < HX_NUM_LEGS; ++leg) {
     hx_real v[3];
-    for (i = 0; i < HX_LEG_DOF; ++i) {
-      qt[i * HX_NUM_LEGS + leg] = q[leg * HX_LEG_DOF + i];
-      qdt[i * HX_NUM_LEGS + leg] = qd[leg * HX_LEG_DOF + i];
-      qddt[i * HX_NUM_LEGS + leg] = qdd[leg * HX_LEG_DOF + i];
-    }
     hx_to_mount(&hx_mounts[leg], g, v, 0);
     for (i = 0; i < 3; ++i) gm[i * HX_NUM_LEGS + leg] = v[i];
     hx_to_mount(&hx_mounts[leg], f + 3 * leg, v, 0);

@@ -223,13 +223,15 @@ static unsigned hx_fdp_warm_key(const hx_fdp_input *in, int sides) {
 }
 
 /* Remember the inequality rows active at the optimum (multiplier > 0) for the next call; none when the
- * QP took only its 6 equality steps (the common case while walking: nothing to scan). */
-static void hx_fdp_warm_record(hx_fdp_warm *warm, unsigned key, const hx_real *y_ineq, int mi, int iterations) {
+ * QP took only its me equality steps (the common case while walking: nothing to scan). */
+static void hx_fdp_warm_record(hx_fdp_warm *warm, unsigned key, const hx_qp_problem *qp, const hx_real *y,
+                               int iterations) {
+  const hx_real *y_ineq = y + qp->me;
   int i;
   warm->key = key;
   warm->count = 0;
-  if (iterations == 6) return;
-  for (i = 0; i < mi; ++i) {
+  if (iterations == qp->me) return;
+  for (i = 0; i < qp->mi; ++i) {
     if (y_ineq[i] > 0) warm->rows[warm->count++] = i;
   }
 }
@@ -398,7 +400,7 @@ static int hx_fdp_solve_any(const hx_fdp_input *in, hx_fdp_output *out, hx_fdp_w
       ++warm->misses;
     }
     if (qp_status == HX_QP_OK) {
-      hx_fdp_warm_record(warm, key, ws->y + 6, mi, iterations);
+      hx_fdp_warm_record(warm, key, &qp, ws->y, iterations);
     } else {
       warm->key = 0;   /* nothing to start from next time */
     }
