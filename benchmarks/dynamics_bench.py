@@ -119,20 +119,10 @@ def numpy_timings(ref, legs, repeats):
 
 
 def operation_counts(build: Path, model: str, pcg_objects) -> dict:
-    """(contender, function) -> compiled op counts (pinocchio_cg.op_counts) for hexgen's kernels,
-    Pinocchio-CG's and Pinocchio<casadi::SX>'s functions (objects: CG, CG with sincos, CasADi); hexgen's
-    kernels exclude the wrapper's one sincos, which is counted as trig."""
-    hexgen_kernels = {"leg_inverse_dynamics": f"hxk_{model}_inverse_dynamics_free", "leg_mass_matrix": f"hxk_{model}_mass_matrix",
-                      "leg_forward_dynamics": f"hxk_{model}_forward_dynamics", "robot_inverse_dynamics": "hxk_robot_inverse_dynamics_unloaded"}
-    counts = pinocchio_cg.op_counts(build / "lib" / "libhexgen.a", list(hexgen_kernels.values()))
-    out = {("hexgen", f): {**counts[k], "trig": 1} for f, k in hexgen_kernels.items()}
-    plain = pinocchio_cg.op_counts(pcg_objects[0], list(pinocchio_cg.LEG_FUNCTIONS.values()))
-    for function, k in pinocchio_cg.LEG_FUNCTIONS.items():
-        local = function.endswith("_local")
-        base = function.removesuffix("_local")
-        out[("pinocchio_cg_local" if local else "pinocchio_cg", base)] = plain[k]
-        # the same algebra, the libm calls replaced by one inline sincos (not counted, as for hexgen)
-        out[("pinocchio_cg_local_sincos" if local else "pinocchio_cg_sincos", base)] = {**plain[k], "trig": 1}
+    """(contender, function) -> compiled op counts for hexgen's kernels, Pinocchio-CG's (plain and with
+    sincos: pinocchio_cg.contender_op_counts) and Pinocchio<casadi::SX>'s functions (objects: CG, CG with
+    sincos, CasADi)."""
+    out = pinocchio_cg.contender_op_counts(build / "lib" / "libhexgen.a", model, pcg_objects[0])
     casadi_names = {f: k.replace("pcg_", "pcas_") for f, k in pinocchio_cg.LEG_FUNCTIONS.items()}
     pcas = pinocchio_cg.op_counts(pcg_objects[2], list(casadi_names.values()))
     for function, k in casadi_names.items():

@@ -114,3 +114,21 @@ def op_counts(binary: Path, functions: list[str]) -> dict[str, dict[str, int]]:
     if missing:
         raise ValueError(f"{', '.join(missing)} not found in {binary}")
     return {fn: count(fn) for fn in functions}
+
+
+def contender_op_counts(hexgen_lib: Path, model: str, pcg_object: Path) -> dict[tuple[str, str], dict[str, int]]:
+    """(contender, function) -> op counts (op_counts) of hexgen's kernels for leg model ``model`` in
+    ``hexgen_lib`` and of Pinocchio-CG's functions in ``pcg_object``, as the benchmarks name them. hexgen's
+    kernels exclude the wrapper's one inline sincos, counted as one trig; the sincos variant of
+    Pinocchio-CG has the plain variant's algebra and one inline sincos likewise."""
+    hexgen_kernels = {"leg_inverse_dynamics": f"hxk_{model}_inverse_dynamics_free", "leg_mass_matrix": f"hxk_{model}_mass_matrix",
+                      "leg_forward_dynamics": f"hxk_{model}_forward_dynamics", "robot_inverse_dynamics": "hxk_robot_inverse_dynamics_unloaded"}
+    counts = op_counts(hexgen_lib, list(hexgen_kernels.values()))
+    out = {("hexgen", f): {**counts[k], "trig": 1} for f, k in hexgen_kernels.items()}
+    plain = op_counts(pcg_object, list(LEG_FUNCTIONS.values()))
+    for function, k in LEG_FUNCTIONS.items():
+        local = function.endswith("_local")
+        base = function.removesuffix("_local")
+        out[("pinocchio_cg_local" if local else "pinocchio_cg", base)] = plain[k]
+        out[("pinocchio_cg_local_sincos" if local else "pinocchio_cg_sincos", base)] = {**plain[k], "trig": 1}
+    return out

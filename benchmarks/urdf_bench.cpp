@@ -4,7 +4,9 @@
 //
 // Leg 0 on a fixed body: hexgen's leg ID, M and FD against Pinocchio's RNEA, CRBA and ABA on the URDF
 // reduced to that leg (the other legs locked: a one-leg model, so both sides do one leg's work). The
-// whole robot: hx_robot_inverse_dynamics against Pinocchio's free-flyer RNEA. Each side gets its inputs
+// whole robot: hx_robot_inverse_dynamics against Pinocchio's free-flyer RNEA. The same models' Pinocchio +
+// CppADCodeGen C (pinocchio_cg_gen.cpp, world and local conventions, plain and with hexgen's sincos:
+// issue 16) is linked in and timed as further contenders. Each side gets its inputs
 // in its own form (Pinocchio's base is the root link's origin, hexgen's the CoG), written by
 // urdf_speed.py with the expected outputs; every result is checked before anything is timed.
 // All jobs are interleaved pass by pass (VM noise falls on every contender alike); one JSON line per
@@ -26,6 +28,10 @@
 
 extern "C" {
 #include "hexgen.h"
+// Pinocchio + CppADCodeGen's C of the same two models (pinocchio_cg.py), plain and with hexgen's sincos
+#define PCG(name) void pcg_##name(const double *x, double *y); void pcg_sc_##name(const double *x, double *y);
+PCG(leg_rnea) PCG(leg_crba_world) PCG(leg_crba_local) PCG(leg_aba_world) PCG(leg_aba_local) PCG(robot_rnea)
+#undef PCG
 }
 
 namespace {
@@ -119,6 +125,35 @@ int main(int argc, char **argv) {
   jobs.push_back(job("pinocchio", "robot_inverse_dynamics", nrob,
                   [&](int i) { const double *s = rob(i) + 3 * kJ + 9; pinocchio::rnea(prob, drob, vec(s, Nq), vec(s + Nq, Nv), vec(s + Nq + Nv, Nv)); sink += drob.tau[0]; },
                   [&](int i) { return maxdiff(drob.tau.data(), rob(i) + 3 * kJ + 9 + Nq + 2 * Nv + kJ + 6, Nv); }));
+  // Pinocchio-CG: x = [q, v, a] is contiguous in a state (rnea); aba takes [q, v, tau], copied here
+  std::vector<double> xfd(static_cast<size_t>(nleg) * 3 * nv);
+  for (int i = 0; i < nleg; ++i) {
+    const double *s = leg(i);
+    std::copy(s + opq, s + opq + 2 * nv, &xfd[static_cast<size_t>(i) * 3 * nv]);
+    std::copy(s + optau, s + optau + nv, &xfd[static_cast<size_t>(i) * 3 * nv + 2 * nv]);
+  }
+  using Kernel = void (*)(const double *, double *);
+  struct Variant { const char *name; Kernel id, m, fd, robot; };
+  const Variant variants[] = {
+      {"pinocchio_cg", pcg_leg_rnea, pcg_leg_crba_world, pcg_leg_aba_world, pcg_robot_rnea},
+      {"pinocchio_cg_local", nullptr, pcg_leg_crba_local, pcg_leg_aba_local, nullptr},
+      {"pinocchio_cg_sincos", pcg_sc_leg_rnea, pcg_sc_leg_crba_world, pcg_sc_leg_aba_world, pcg_sc_robot_rnea},
+      {"pinocchio_cg_local_sincos", nullptr, pcg_sc_leg_crba_local, pcg_sc_leg_aba_local, nullptr}};
+  for (const Variant &var : variants) {
+    const Kernel id = var.id, m = var.m, fd = var.fd, rk = var.robot;
+    if (nq != nv) break;   // a leg with a continuous joint: the leg functions' x layout above does not hold
+    if (id)
+      jobs.push_back(job(var.name, "leg_inverse_dynamics", nleg, [&, id](int i) { id(leg(i) + opq, out); sink += out[0]; },
+                         [&](int i) { return maxdiff(out, leg(i) + opid, nv); }));
+    jobs.push_back(job(var.name, "leg_mass_matrix", nleg, [&, m](int i) { m(leg(i) + opq, out); sink += out[0]; },
+                       [&](int i) { return maxdiff(out, leg(i) + opM, nv * nv); }));
+    jobs.push_back(job(var.name, "leg_forward_dynamics", nleg,
+                       [&, fd](int i) { fd(&xfd[static_cast<size_t>(i) * 3 * nv], out); sink += out[0]; },
+                       [&](int i) { return maxdiff(out, leg(i) + opfd, nv); }));
+    if (rk)
+      jobs.push_back(job(var.name, "robot_inverse_dynamics", nrob, [&, rk](int i) { rk(rob(i) + 3 * kJ + 9, out); sink += out[0]; },
+                         [&](int i) { return maxdiff(out, rob(i) + 3 * kJ + 9 + Nq + 2 * Nv + kJ + 6, Nv); }));
+  }
   for (auto &j : jobs) {
     const double worst = j.check();
     std::fprintf(stderr, "%s %s: max abs error %.2e over %d states\n", j.contender.c_str(), j.function.c_str(), worst, j.n);

@@ -10,6 +10,10 @@ full-robot ID against Pinocchio's free-flyer RNEA (foot forces zero). Every resu
 Pinocchio's own Python results before timing. Joint angles are drawn within the limits clipped to
 [-pi, pi]. Ratios are Pinocchio / hexgen per pass: median and range
 over the passes. Targets (issue 13): >= 8x for the leg functions, >= 5x for the robot ID.
+The same two Pinocchio models (from the original URDF) also go through Pinocchio + CppADCodeGen
+(pinocchio_cg.py), plain and with hexgen's sincos, world and local convention (the faster one is
+reported), timed in the same process; targets (issue 16) >= 2.5x and >= 1.5x on every function, with the
+compiled operation counts of both sides.
 Writes benchmarks/results_urdf_speed.json.
 """
 
@@ -36,11 +40,15 @@ from hexgen.description.loader import load_robot_text  # noqa: E402
 from hexgen.description.urdf_import import import_urdf  # noqa: E402
 from hexgen.emit.generate import generate  # noqa: E402
 from hexgen.emit.writer import write_tree  # noqa: E402
+import pinocchio_cg  # noqa: E402
 from pinocchio_cxx import compile_flags, link_flags  # noqa: E402
 from test_urdf_import import REAL_ROBOTS, robots_folder  # noqa: E402
 
 DEFAULT = ("a1", "solo12", "anymal_b", "hyq")
 TARGETS = {"leg_inverse_dynamics": 8.0, "leg_mass_matrix": 8.0, "leg_forward_dynamics": 8.0, "robot_inverse_dynamics": 5.0}
+# issue 16: against Pinocchio's own generated code, plain and with hexgen's sincos (every function)
+CG_TARGETS = {"pinocchio_cg": 2.5, "pinocchio_cg_sincos": 1.5}
+GENERATOR_DIR = ROOT / "build" / "bench_dynamics"   # the Pinocchio-CG generator, shared with dynamics_bench
 G = np.array([0.0, 0.0, -9.81])
 
 
@@ -127,10 +135,27 @@ def states(robot, ref: PinocchioRobot, reduced, cols, n_leg: int, n_rob: int, se
     return legs, robots
 
 
-def harness(gen: Path, lib: Path, out: Path) -> Path:
-    subprocess.run([*compile_flags(), f"-I{gen}", str(ROOT / "benchmarks" / "urdf_bench.cpp"), str(lib / "libhexgen.a"),
-                    *link_flags(), "-lm", "-o", str(out)], check=True)
+def harness(gen: Path, lib: Path, pcg_objects: list[Path], out: Path) -> Path:
+    subprocess.run([*compile_flags(), f"-I{gen}", str(ROOT / "benchmarks" / "urdf_bench.cpp"), *map(str, pcg_objects),
+                    str(lib / "libhexgen.a"), *link_flags(), "-lm", "-o", str(out)], check=True)
     return out
+
+
+def pinocchio_cg_objects(folder: Path, leg_dof: int, robot_joints: int) -> list[Path]:
+    """Pinocchio-CG's C of the two models saved in ``folder`` (from the original URDF), plain and with
+    hexgen's sincos, compiled as in dynamics_bench (the generator is shared with it, built once)."""
+    print("Pinocchio + CppADCodeGen: generating its C (the generator compiles once, ~2.5 min) ...", file=sys.stderr)
+    pcg = pinocchio_cg.generate(folder, folder / "pin_leg.txt", folder / "pin_robot.txt", generator_dir=GENERATOR_DIR)
+    pcg_sc = pinocchio_cg.with_hexgen_sincos(pcg, leg_dof, 7, robot_joints)
+    return pinocchio_cg.compile_objects(folder, [pcg, pcg_sc], [folder / "gen", ROOT / "c_runtime"])
+
+
+def ratios(times: dict, contender: str, function: str) -> tuple[str, np.ndarray]:
+    """Per-pass ratios contender / hexgen; for a contender with a local-convention twin (Pinocchio-CG's M and
+    FD) the convention with the lower median time, named in the first element."""
+    names = [c for c in (contender, contender.replace("pinocchio_cg", "pinocchio_cg_local")) if (c, function) in times]
+    best = min(names, key=lambda c: np.median(times[(c, function)]))
+    return best, np.array(times[(best, function)]) / np.array(times[("hexgen", function)])
 
 
 def measure(name: str, n_states: int, repeats: int, folder: Path) -> dict:
@@ -151,22 +176,48 @@ def measure(name: str, n_states: int, repeats: int, folder: Path) -> dict:
         np.array(robots, dtype=np.float64).tofile(fh)
     reduced.saveToText(str(folder / "pin_leg.txt"))
     ref.free.saveToText(str(folder / "pin_robot.txt"))
+    pcg_objects = pinocchio_cg_objects(folder, reduced.nv, ref.free.nv - 6)
     print(f"{name}: compiling the harness (Pinocchio templates: about a minute) ...", file=sys.stderr)
-    exe = harness(gen, folder / "lib", folder / "urdf_bench")
+    exe = harness(gen, folder / "lib", pcg_objects, folder / "urdf_bench")
     proc = subprocess.run([str(exe), str(folder / "states.bin"), str(folder / "pin_leg.txt"), str(folder / "pin_robot.txt"),
                            str(repeats)], capture_output=True, text=True)
     if proc.returncode != 0:
         raise RuntimeError(f"{name}: harness failed:\n{proc.stderr}")
     rows = [json.loads(line) for line in proc.stdout.splitlines()]
     times = {(r["contender"], r["function"]): r["passes_ns"] for r in rows}
+    ops = pinocchio_cg.contender_op_counts(folder / "lib" / "libhexgen.a", robot.legs[0].model.name, pcg_objects[0])
     out = {"robot": name, "states": n_states, "repeats": repeats, "functions": {}}
     for fn, target in TARGETS.items():
         hx, pn = np.array(times[("hexgen", fn)]), np.array(times[("pinocchio", fn)])
-        ratios = pn / hx
-        out["functions"][fn] = {"hexgen_ns": float(np.median(hx)), "pinocchio_ns": float(np.median(pn)),
-                                "ratio_median": float(np.median(ratios)), "ratio_min": float(ratios.min()),
-                                "ratio_max": float(ratios.max()), "target": target, "met": bool(np.median(ratios) >= target)}
+        r = pn / hx
+        f = out["functions"][fn] = {"hexgen_ns": float(np.median(hx)), "pinocchio_ns": float(np.median(pn)),
+                                    "ratio_median": float(np.median(r)), "ratio_min": float(r.min()),
+                                    "ratio_max": float(r.max()), "target": target, "met": bool(np.median(r) >= target),
+                                    "hexgen_ops": ops[("hexgen", fn)], "generated": {}}
+        for contender, cg_target in CG_TARGETS.items():
+            best, r = ratios(times, contender, fn)
+            f["generated"][contender] = {"convention": best, "ns": float(np.median(times[(best, fn)])), "ops": ops[(best, fn)],
+                                         "ratio_median": float(np.median(r)), "ratio_min": float(r.min()),
+                                         "ratio_max": float(r.max()), "target": cg_target, "met": bool(np.median(r) >= cg_target)}
     return out
+
+
+def print_tables(results: list[dict]) -> None:
+    print("| robot | function | hexgen (ns) | Pinocchio (ns) | ratio median [range] | target | met |")
+    print("|---|---|---|---|---|---|---|")
+    for r in results:
+        for fn, f in r["functions"].items():
+            print(f"| {r['robot']} | {fn} | {f['hexgen_ns']:.1f} | {f['pinocchio_ns']:.1f} | {f['ratio_median']:.1f}x "
+                  f"[{f['ratio_min']:.1f}-{f['ratio_max']:.1f}] | {f['target']:.0f}x | {'yes' if f['met'] else 'NO'} |")
+    print("\n| robot | function | hexgen ns (ops) | contender | convention | ns (ops) | ratio median [range] | target | met |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for r in results:
+        for fn, f in r["functions"].items():
+            for contender, c in f["generated"].items():
+                print(f"| {r['robot']} | {fn} | {f['hexgen_ns']:.1f} ({f['hexgen_ops']['arith']}) | {contender} | "
+                      f"{'local' if '_local' in c['convention'] else 'world'} | {c['ns']:.1f} ({c['ops']['arith']}) | "
+                      f"{c['ratio_median']:.2f}x [{c['ratio_min']:.2f}-{c['ratio_max']:.2f}] | {c['target']}x | "
+                      f"{'yes' if c['met'] else 'NO'} |")
 
 
 def main() -> int:
@@ -180,12 +231,7 @@ def main() -> int:
     for name in names:
         with tempfile.TemporaryDirectory(prefix=f"hexgen-urdf-bench-{name}-") as tmp:
             results.append(measure(name, args.states, args.repeats, Path(tmp)))
-    print("| robot | function | hexgen (ns) | Pinocchio (ns) | ratio median [range] | target | met |")
-    print("|---|---|---|---|---|---|---|")
-    for r in results:
-        for fn, f in r["functions"].items():
-            print(f"| {r['robot']} | {fn} | {f['hexgen_ns']:.1f} | {f['pinocchio_ns']:.1f} | {f['ratio_median']:.1f}x "
-                  f"[{f['ratio_min']:.1f}-{f['ratio_max']:.1f}] | {f['target']:.0f}x | {'yes' if f['met'] else 'NO'} |")
+    print_tables(results)
     path = ROOT / "benchmarks" / "results_urdf_speed.json"
     earlier = json.loads(path.read_text())["robots"] if path.exists() else []   # other robots' runs are kept
     merged = {r["robot"]: r for r in earlier} | {r["robot"]: r for r in results}
