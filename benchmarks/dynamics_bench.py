@@ -120,15 +120,9 @@ def numpy_timings(ref, legs, repeats):
 
 def operation_counts(build: Path, model: str, pcg_objects) -> dict:
     """(contender, function) -> compiled op counts for hexgen's kernels, Pinocchio-CG's (plain and with
-    sincos: pinocchio_cg.contender_op_counts) and Pinocchio<casadi::SX>'s functions (objects: CG, CG with
-    sincos, CasADi)."""
-    out = pinocchio_cg.contender_op_counts(build / "lib" / "libhexgen.a", model, pcg_objects[0])
-    casadi_names = {f: k.replace("pcg_", "pcas_") for f, k in pinocchio_cg.LEG_FUNCTIONS.items()}
-    pcas = pinocchio_cg.op_counts(pcg_objects[2], list(casadi_names.values()))
-    for function, k in casadi_names.items():
-        local = function.endswith("_local")
-        out[("pinocchio_casadi_local" if local else "pinocchio_casadi", function.removesuffix("_local"))] = pcas[k]
-    return out
+    sincos) and Pinocchio<casadi::SX>'s functions (objects: CG, CG with sincos, CasADi)."""
+    return (pinocchio_cg.contender_op_counts(build / "lib" / "libhexgen.a", model, pcg_objects[0])
+            | pinocchio_casadi.contender_op_counts(pcg_objects[2]))
 
 
 def main() -> int:

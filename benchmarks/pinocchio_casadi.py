@@ -62,3 +62,13 @@ def generate(build: Path, pin_leg: Path, pin_robot: Path, generator_dir: Path | 
     out = build / "pcas_kernels.c"
     out.write_text(cg.dump() + "\n/* plain entries, written by benchmarks/pinocchio_casadi.py */\n" + "\n".join(entries))
     return out, counts
+
+
+def contender_op_counts(pcas_object: Path) -> dict[tuple[str, str], dict[str, int]]:
+    """(contender, function) -> compiled op counts of this contender's functions in ``pcas_object``,
+    counted as pinocchio_cg.op_counts counts every contender (libm sin/cos calls as trig)."""
+    import pinocchio_cg
+    names = {f: k.replace("pcg_", "pcas_") for f, k in pinocchio_cg.LEG_FUNCTIONS.items()}
+    counts = pinocchio_cg.op_counts(pcas_object, list(names.values()))
+    return {("pinocchio_casadi_local" if f.endswith("_local") else "pinocchio_casadi", f.removesuffix("_local")): counts[k]
+            for f, k in names.items()}

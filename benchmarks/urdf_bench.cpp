@@ -5,8 +5,9 @@
 // Leg 0 on a fixed body: hexgen's leg ID, M and FD against Pinocchio's RNEA, CRBA and ABA on the URDF
 // reduced to that leg (the other legs locked: a one-leg model, so both sides do one leg's work). The
 // whole robot: hx_robot_inverse_dynamics against Pinocchio's free-flyer RNEA. The same models' Pinocchio +
-// CppADCodeGen C (pinocchio_cg_gen.cpp, world and local conventions, plain and with hexgen's sincos:
-// issue 16) is linked in and timed as further contenders. Each side gets its inputs
+// CppADCodeGen C (pinocchio_cg_gen.cpp, world and local conventions, plain and with hexgen's sincos) and
+// Pinocchio<casadi::SX>'s CasADi C (pinocchio_casadi_gen.cpp) are linked in and timed as further
+// contenders (issue 16). Each side gets its inputs
 // in its own form (Pinocchio's base is the root link's origin, hexgen's the CoG), written by
 // urdf_speed.py with the expected outputs; every result is checked before anything is timed.
 // All jobs are interleaved pass by pass (VM noise falls on every contender alike); one JSON line per
@@ -32,6 +33,9 @@ extern "C" {
 #define PCG(name) void pcg_##name(const double *x, double *y); void pcg_sc_##name(const double *x, double *y);
 PCG(leg_rnea) PCG(leg_crba_world) PCG(leg_crba_local) PCG(leg_aba_world) PCG(leg_aba_local) PCG(robot_rnea)
 #undef PCG
+#define PCAS(name) void pcas_##name(const double *x, double *y);   // Pinocchio<casadi::SX> -> CasADi C
+PCAS(leg_rnea) PCAS(leg_crba_world) PCAS(leg_crba_local) PCAS(leg_aba_world) PCAS(leg_aba_local) PCAS(robot_rnea)
+#undef PCAS
 }
 
 namespace {
@@ -138,7 +142,9 @@ int main(int argc, char **argv) {
       {"pinocchio_cg", pcg_leg_rnea, pcg_leg_crba_world, pcg_leg_aba_world, pcg_robot_rnea},
       {"pinocchio_cg_local", nullptr, pcg_leg_crba_local, pcg_leg_aba_local, nullptr},
       {"pinocchio_cg_sincos", pcg_sc_leg_rnea, pcg_sc_leg_crba_world, pcg_sc_leg_aba_world, pcg_sc_robot_rnea},
-      {"pinocchio_cg_local_sincos", nullptr, pcg_sc_leg_crba_local, pcg_sc_leg_aba_local, nullptr}};
+      {"pinocchio_cg_local_sincos", nullptr, pcg_sc_leg_crba_local, pcg_sc_leg_aba_local, nullptr},
+      {"pinocchio_casadi", pcas_leg_rnea, pcas_leg_crba_world, pcas_leg_aba_world, pcas_robot_rnea},
+      {"pinocchio_casadi_local", nullptr, pcas_leg_crba_local, pcas_leg_aba_local, nullptr}};
   for (const Variant &var : variants) {
     const Kernel id = var.id, m = var.m, fd = var.fd, rk = var.robot;
     if (nq != nv) break;   // a leg with a continuous joint: the leg functions' x layout above does not hold

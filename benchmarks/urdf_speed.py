@@ -11,8 +11,8 @@ Pinocchio's own Python results before timing. Joint angles are drawn within the 
 [-pi, pi]. Ratios are Pinocchio / hexgen per pass: median and range
 over the passes. Targets (issue 13): >= 8x for the leg functions, >= 5x for the robot ID.
 The same two Pinocchio models (from the original URDF) also go through Pinocchio + CppADCodeGen
-(pinocchio_cg.py), plain and with hexgen's sincos, world and local convention (the faster one is
-reported), timed in the same process; targets (issue 16) >= 2.5x and >= 1.5x on every function, with the
+(pinocchio_cg.py), plain and with hexgen's sincos, and Pinocchio<casadi::SX> -> CasADi C
+(pinocchio_casadi.py), world and local convention (the faster one is reported), timed in the same process; targets (issue 16) >= 2.5x and >= 1.5x on every function, with the
 compiled operation counts of both sides.
 Writes benchmarks/results_urdf_speed.json.
 """
@@ -40,6 +40,7 @@ from hexgen.description.loader import load_robot_text  # noqa: E402
 from hexgen.description.urdf_import import import_urdf  # noqa: E402
 from hexgen.emit.generate import generate  # noqa: E402
 from hexgen.emit.writer import write_tree  # noqa: E402
+import pinocchio_casadi  # noqa: E402
 import pinocchio_cg  # noqa: E402
 from pinocchio_cxx import compile_flags, link_flags  # noqa: E402
 from test_urdf_import import REAL_ROBOTS, robots_folder  # noqa: E402
@@ -47,7 +48,8 @@ from test_urdf_import import REAL_ROBOTS, robots_folder  # noqa: E402
 DEFAULT = ("a1", "solo12", "anymal_b", "hyq")
 TARGETS = {"leg_inverse_dynamics": 8.0, "leg_mass_matrix": 8.0, "leg_forward_dynamics": 8.0, "robot_inverse_dynamics": 5.0}
 # issue 16: against Pinocchio's own generated code, plain and with hexgen's sincos (every function)
-CG_TARGETS = {"pinocchio_cg": 2.5, "pinocchio_cg_sincos": 1.5}
+# (Pinocchio<casadi::SX> has no target of its own; it is reported beside them, target 2.5x as plain CG)
+CG_TARGETS = {"pinocchio_cg": 2.5, "pinocchio_cg_sincos": 1.5, "pinocchio_casadi": 2.5}
 GENERATOR_DIR = ROOT / "build" / "bench_dynamics"   # the Pinocchio-CG generator, shared with dynamics_bench
 G = np.array([0.0, 0.0, -9.81])
 
@@ -141,19 +143,23 @@ def harness(gen: Path, lib: Path, pcg_objects: list[Path], out: Path) -> Path:
     return out
 
 
-def pinocchio_cg_objects(folder: Path, leg_dof: int, robot_joints: int) -> list[Path]:
-    """Pinocchio-CG's C of the two models saved in ``folder`` (from the original URDF), plain and with
-    hexgen's sincos, compiled as in dynamics_bench (the generator is shared with it, built once)."""
+def generated_contenders(folder: Path, leg_dof: int, robot_joints: int) -> list[Path]:
+    """Objects of Pinocchio-CG's C of the two models saved in ``folder`` (from the original URDF), plain
+    and with hexgen's sincos, and of Pinocchio<casadi::SX>'s CasADi C, compiled as in dynamics_bench (the
+    generators are shared with it, each built once)."""
     print("Pinocchio + CppADCodeGen: generating its C (the generator compiles once, ~2.5 min) ...", file=sys.stderr)
     pcg = pinocchio_cg.generate(folder, folder / "pin_leg.txt", folder / "pin_robot.txt", generator_dir=GENERATOR_DIR)
     pcg_sc = pinocchio_cg.with_hexgen_sincos(pcg, leg_dof, 7, robot_joints)
-    return pinocchio_cg.compile_objects(folder, [pcg, pcg_sc], [folder / "gen", ROOT / "c_runtime"])
+    print("Pinocchio<casadi::SX>: generating CasADi's C (the generator compiles once, ~2 min) ...", file=sys.stderr)
+    pcas, _ = pinocchio_casadi.generate(folder, folder / "pin_leg.txt", folder / "pin_robot.txt", generator_dir=GENERATOR_DIR)
+    return pinocchio_cg.compile_objects(folder, [pcg, pcg_sc, pcas], [folder / "gen", ROOT / "c_runtime"])
 
 
 def ratios(times: dict, contender: str, function: str) -> tuple[str, np.ndarray]:
     """Per-pass ratios contender / hexgen; for a contender with a local-convention twin (Pinocchio-CG's M and
     FD) the convention with the lower median time, named in the first element."""
-    names = [c for c in (contender, contender.replace("pinocchio_cg", "pinocchio_cg_local")) if (c, function) in times]
+    local = contender.replace("_cg", "_cg_local") if "_cg" in contender else contender + "_local"
+    names = [c for c in (contender, local) if (c, function) in times]
     best = min(names, key=lambda c: np.median(times[(c, function)]))
     return best, np.array(times[(best, function)]) / np.array(times[("hexgen", function)])
 
@@ -176,7 +182,7 @@ def measure(name: str, n_states: int, repeats: int, folder: Path) -> dict:
         np.array(robots, dtype=np.float64).tofile(fh)
     reduced.saveToText(str(folder / "pin_leg.txt"))
     ref.free.saveToText(str(folder / "pin_robot.txt"))
-    pcg_objects = pinocchio_cg_objects(folder, reduced.nv, ref.free.nv - 6)
+    pcg_objects = generated_contenders(folder, reduced.nv, ref.free.nv - 6)
     print(f"{name}: compiling the harness (Pinocchio templates: about a minute) ...", file=sys.stderr)
     exe = harness(gen, folder / "lib", pcg_objects, folder / "urdf_bench")
     proc = subprocess.run([str(exe), str(folder / "states.bin"), str(folder / "pin_leg.txt"), str(folder / "pin_robot.txt"),
@@ -185,7 +191,8 @@ def measure(name: str, n_states: int, repeats: int, folder: Path) -> dict:
         raise RuntimeError(f"{name}: harness failed:\n{proc.stderr}")
     rows = [json.loads(line) for line in proc.stdout.splitlines()]
     times = {(r["contender"], r["function"]): r["passes_ns"] for r in rows}
-    ops = pinocchio_cg.contender_op_counts(folder / "lib" / "libhexgen.a", robot.legs[0].model.name, pcg_objects[0])
+    ops = (pinocchio_cg.contender_op_counts(folder / "lib" / "libhexgen.a", robot.legs[0].model.name, pcg_objects[0])
+           | pinocchio_casadi.contender_op_counts(pcg_objects[2]))
     out = {"robot": name, "states": n_states, "repeats": repeats, "functions": {}}
     for fn, target in TARGETS.items():
         hx, pn = np.array(times[("hexgen", fn)]), np.array(times[("pinocchio", fn)])
