@@ -98,7 +98,10 @@ typedef struct {
  * HX_OK means checked, not assumed: before returning it the forces are tested against every promise
  * above in its own units (equilibrium in N and N*m, friction facets and f_min in N, torque limits in
  * N*m), each within a relative tolerance HX_FDP_CHECK_TOL (1e-9 in double, 1e-4 in float) of that
- * constraint's scale (e.g. 1 + tau_max + |J column| |f| for a torque row), and every output is finite.
+ * constraint's scale -- 1 + tau_max + |tau_offset| + |J column| |f_j| for a torque row; the problem's force
+ * scale F = 1 + |W force|_1 + sum_j |f_j| for the force balance, (1 + mu) F for a friction facet, F + f_min
+ * for the contact bound (the feet's forces come from one solve, whose round-off is relative to the total
+ * force) -- and every output is finite.
  * Returns HX_OK; HX_ERR_NULL, HX_ERR_NONFINITE_INPUT, HX_ERR_BAD_PARAMETER (also mu > HX_FDP_MU_MAX),
  * HX_ERR_TOO_FEW_FEET, HX_ERR_COLLINEAR_FEET, HX_ERR_MAX_ITER, HX_ERR_NONFINITE_OUTPUT (overflow from
  * extreme finite inputs), HX_ERR_INACCURATE (the check above failed) -- outputs zeroed for all of these;

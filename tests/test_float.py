@@ -142,3 +142,24 @@ def test_float_fallback_is_the_minimiser_of_its_penalty(float_build):
             assert np.abs(f - x).max() <= 1e-3 * max(1.0, np.abs(x).max()), (W, contact)
             compared += 1
     assert compared >= 15
+
+
+@pytest.mark.parametrize("float_build", [PAPER], ids=["paper"], indirect=True)   # the recorded walk is the hexapod's
+def test_float_control_step_on_lightly_loaded_feet(float_build, paper):
+    """Two recorded walk periods where a foot carries < 0.1 N with a friction facet active: the float force
+    distribution's post-condition holds them to the problem's force scale (hx_fdp.h), so the float step
+    returns HX_OK like the double one and the same torques (a per-foot scale refused them in float with
+    HX_ERR_INACCURATE, and the step then ran with zero foot forces)."""
+    import json
+    _, _, lib32, _ = float_build
+    lib64 = paper[2]
+    data = json.loads((Path(__file__).parent / "data" / "light_foot_states.json").read_text())
+    for s in data["states"]:
+        kw = dict(omega=s["omega"], accel=s["accel"], fixed=int(s["fixed"]), transfer=s["transfer"],
+                  f_prev=s["f_prev"], sides=4, f_min=s["f_min"])
+        args = (s["q"], s["qd"], s["x_d"], s["xd_d"], s["xdd_d"], s["gravity"], s["kp"], s["kv"], int(s["contact"]), s["mu"])
+        a, b = lib32.control_step(*args, **kw), lib64.control_step(*args, **kw)
+        assert b.status == 0 and a.status == 0, (s["period"], a.status, a.fdp_status)
+        loads = np.linalg.norm(b.f.reshape(-1, 3), axis=1)
+        assert loads[loads > 0].min() < 0.1, s["period"]     # what the case is about: a nearly unloaded foot
+        assert np.abs(a.tau - b.tau).max() <= 1e-3, s["period"]   # N*m
