@@ -18,7 +18,7 @@ RUNTIME_DIR := $(dir $(lastword $(MAKEFILE_LIST)))
 
 include $(GEN)/sources.mk
 
-RUNTIME_SOURCES := hx_runtime.c hx_qp.c
+RUNTIME_SOURCES := hx_runtime.c hx_qp.c hx_qp_warm.c
 SOURCES := $(addprefix $(GEN)/,$(HX_GENERATED_SOURCES)) $(addprefix $(RUNTIME_DIR),$(RUNTIME_SOURCES))
 OBJECTS := $(addprefix $(OUT)/,$(notdir $(SOURCES:.c=.o)))
 CFLAGS_ALL := $(CFLAGS_WARN) $(OPT) $(PIC) -I$(GEN) -I$(RUNTIME_DIR) $(CFLAGS_EXTRA)
@@ -35,7 +35,7 @@ $(OUT):
 $(OUT)/%.o: $(GEN)/%.c $(addprefix $(GEN)/,$(HX_GENERATED_HEADERS)) | $(OUT)
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
 
-$(OUT)/%.o: $(RUNTIME_DIR)%.c $(RUNTIME_DIR)%.h $(GEN)/hexgen.h | $(OUT)
+$(OUT)/%.o: $(RUNTIME_DIR)%.c $(wildcard $(RUNTIME_DIR)*.h) $(GEN)/hexgen.h | $(OUT)
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
 
 $(OUT)/libhexgen.a: $(OBJECTS)

@@ -28,7 +28,8 @@ def all_sources(gen: Path) -> list[Path]:
     """Every C file a build compiles: the generated ones (sources.mk) and the runtime's."""
     listed = next(line for line in (gen / "sources.mk").read_text().splitlines() if line.startswith("HX_GENERATED_SOURCES"))
     generated = [gen / name for name in listed.split(":=")[1].split()]
-    return generated + [runtime_dir() / "hx_runtime.c", runtime_dir() / "hx_qp.c"]
+    runtime = next(line for line in (runtime_dir() / "Makefile").read_text().splitlines() if line.startswith("RUNTIME_SOURCES"))
+    return generated + [runtime_dir() / name for name in runtime.split(":=")[1].split()]
 
 
 @pytest.mark.parametrize("opt", ["-O0", "-O2"])
