@@ -45,6 +45,14 @@ def standard_inertias(model: LegModel) -> tuple[LinkInertia, ...]:
     return tuple(out)
 
 
+def standard_platform(robot: Robot) -> LinkInertia:
+    """The platform's description parameters: inertia about the body-frame origin (its CoG, so no first
+    moment), its mass, no rotor."""
+    body = robot.body
+    return LinkInertia(sp.Matrix([[exact(x) for x in row] for row in body.inertia]), sp.zeros(3, 1), exact(body.mass),
+                       sp.Integer(0))
+
+
 _ENTRY = {"XX": (0, 0), "XY": (0, 1), "XZ": (0, 2), "YY": (1, 1), "YZ": (1, 2), "ZZ": (2, 2)}
 
 

@@ -17,9 +17,9 @@ from __future__ import annotations
 import sympy as sp
 
 from ..description.model import Robot
-from .inertias import LinkInertia
+from .inertias import standard_platform
 from .kinematics import build_chain, in_last_frame
-from .mdh import constant_part, exact
+from .mdh import constant_part
 from .newton_euler import body_wrench, newton_euler
 from .program import Program, cross
 
@@ -32,9 +32,7 @@ def robot_inverse_dynamics(prog: Program, robot: Robot, cq, sq, qd, qdd, f, g, o
     inertias: (platform, per-leg links) as symbolic/inertias.py's robot_base_inertias gives them (the
     same tau and W from fewer terms); the description's standard parameters by default."""
     if inertias is None:
-        body = robot.body
-        I0 = sp.Matrix([[exact(x) for x in row] for row in body.inertia])
-        inertias = (LinkInertia(I0, sp.zeros(3, 1), exact(body.mass), 0), [None] * robot.num_legs)
+        inertias = (standard_platform(robot), [None] * robot.num_legs)
     platform, legs = inertias
     force_sum, moment_sum = sp.zeros(3, 1), sp.zeros(3, 1)
     taus = []

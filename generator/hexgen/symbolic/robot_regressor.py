@@ -25,8 +25,9 @@ import sympy as sp
 
 from ..description.model import Robot
 from .base_parameters import BaseParameter, BaseParameters, friction_base, link_parameter_table, symmetric_body_moved
+from .inertias import standard_platform
 from .kinematics import build_chain
-from .mdh import constant_part, exact
+from .mdh import constant_part
 from .newton_euler import forward_pass
 from .program import Program, cross
 from .regressor import (KINDS, StandardParameter, friction_columns, link_unit_columns, standard_parameters,
@@ -38,9 +39,10 @@ LEG_KEPT = ("XX", "XY", "XZ", "YZ", "ZZ", "MX", "MY", "IA")
 
 def robot_standard_parameters(robot: Robot) -> list[StandardParameter]:
     """The platform's 10 (link -1 here, "XX0" ...) then every leg's, with the description's values."""
-    I0 = [[exact(x) for x in row] for row in robot.body.inertia]
-    values = {"XX": I0[0][0], "XY": I0[0][1], "XZ": I0[0][2], "YY": I0[1][1], "YZ": I0[1][2], "ZZ": I0[2][2],
-              "MX": 0, "MY": 0, "MZ": 0, "M": exact(robot.body.mass)}
+    body = standard_platform(robot)
+    J, ms = body.inertia, body.first_moment
+    values = {"XX": J[0, 0], "XY": J[0, 1], "XZ": J[0, 2], "YY": J[1, 1], "YZ": J[1, 2], "ZZ": J[2, 2],
+              "MX": ms[0], "MY": ms[1], "MZ": ms[2], "M": body.mass}
     out = [StandardParameter(f"{k}0", k, -1, sp.sympify(values[k])) for k in PLATFORM_KINDS]
     for leg in robot.legs:
         out += [StandardParameter(f"{leg.name}.{p.name}", p.kind, p.link, p.value) for p in standard_parameters(leg.model)]
