@@ -17,6 +17,31 @@ static hx_real dot_abs(const hx_real *a, const hx_real *b, int n) {
   return s;
 }
 
+/* Slack C_i x - d_i of inequality i (0-based among the inequalities). */
+static hx_real ineq_slack(const hx_qp_problem *p, int i, const hx_real *x) {
+  if (p->C3 != NULL) {
+    const hx_real *c = p->C3 + 3 * i, *xc = x + p->Ccol[i];
+    return c[0] * xc[0] + c[1] * xc[1] + c[2] * xc[2] - p->d[i];
+  }
+  return dot(p->C + i * p->n, x, p->n) - p->d[i];
+}
+
+/* hx_qp_impl.h: the most violated inequality not yet active at x, or -1 (one copy, used by both files). */
+int hx_qp_most_violated(const hx_qp_problem *p, const hx_qp_work *w, const hx_real *x) {
+  hx_real worst = -p->tol;
+  int k, pick = -1;
+  for (k = 0; k < p->mi; ++k) {
+    hx_real sk;
+    if (w->added[p->me + k]) continue;
+    sk = ineq_slack(p, k, x);
+    if (sk < worst) {
+      worst = sk;
+      pick = p->me + k;
+    }
+  }
+  return pick;
+}
+
 /* Normal (into w->np), right-hand side and slack of constraint k entered with `sign`; returns the
  * first column of a compact row (its normal has three non-zeros there), or -1 for a dense one. */
 static int normal_of(const hx_qp_problem *p, hx_qp_work *w, int k, int sign, const hx_real *x, hx_real *b, hx_real *s) {
@@ -274,7 +299,7 @@ int hx_qp_solve(const hx_qp_problem *p, hx_qp_work *w, hx_real *x, hx_real *y, i
   for (i = 0; i < n; ++i) x[i] = 0;
   if (p->H == NULL && p->me > 0 && equality_normal_point(p, w, x) == 0) {
     for (k = 0; k < p->me; ++k) w->added[k] = 1;
-    if (most_violated(p, w, x) < 0) {
+    if (hx_qp_most_violated(p, w, x) < 0) {
       /* fast path: the least-distance point of the equalities already satisfies every inequality */
       for (k = 0; k < p->me; ++k) y[k] = w->u[k];
       *iterations = p->me;
@@ -315,7 +340,7 @@ int hx_qp_solve(const hx_qp_problem *p, hx_qp_work *w, hx_real *x, hx_real *y, i
         col = normal_of(p, w, pick, -1, x, &b, &s);
       }
     } else {
-      pick = most_violated(p, w, x);
+      pick = hx_qp_most_violated(p, w, x);
       if (pick < 0) break; /* every constraint holds: optimal */
       col = normal_of(p, w, pick, 1, x, &b, &s);
     }

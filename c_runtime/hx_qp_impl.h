@@ -1,7 +1,7 @@
 /*
  * hx_qp_impl.h -- what hx_qp.c (the cold solve) and hx_qp_warm.c (the warm start) share: tolerances and
- * the row arithmetic both use on a point. Private to the runtime (not installed for users' code); the
- * functions are static inline so that each file keeps them inlined in its hot loops.
+ * the row arithmetic both use on a point. Private to the runtime (not installed for users' code); dot is
+ * static inline so that each file keeps it inlined in its hot loops.
  */
 #ifndef HX_QP_IMPL_H
 #define HX_QP_IMPL_H
@@ -30,29 +30,8 @@ static inline hx_real dot(const hx_real *a, const hx_real *b, int n) {
   return s;
 }
 
-/* Slack C_i x - d_i of inequality i (0-based among the inequalities). */
-static inline hx_real ineq_slack(const hx_qp_problem *p, int i, const hx_real *x) {
-  if (p->C3 != NULL) {
-    const hx_real *c = p->C3 + 3 * i, *xc = x + p->Ccol[i];
-    return c[0] * xc[0] + c[1] * xc[1] + c[2] * xc[2] - p->d[i];
-  }
-  return dot(p->C + i * p->n, x, p->n) - p->d[i];
-}
-
-/* The most violated inequality not yet active at x (index me..), or -1 when every one holds within tol. */
-static inline int most_violated(const hx_qp_problem *p, const hx_qp_work *w, const hx_real *x) {
-  hx_real worst = -p->tol;
-  int k, pick = -1;
-  for (k = 0; k < p->mi; ++k) {
-    hx_real sk;
-    if (w->added[p->me + k]) continue;
-    sk = ineq_slack(p, k, x);
-    if (sk < worst) {
-      worst = sk;
-      pick = p->me + k;
-    }
-  }
-  return pick;
-}
+/* The most violated inequality not yet active at x (index me..), or -1 when every one holds within tol
+ * (hx_qp.c; one copy for both files: the flash budget of the firmware targets counts every byte). */
+int hx_qp_most_violated(const hx_qp_problem *p, const hx_qp_work *w, const hx_real *x);
 
 #endif /* HX_QP_IMPL_H */

@@ -111,7 +111,7 @@ static int warm_point(const hx_qp_problem *p, hx_qp_work *w, const int *guess, i
   for (i = 0; i < n; ++i) {
     if (!(x[i] - x[i] == 0)) return 0;   /* Inf or NaN from overflow */
   }
-  if (most_violated(p, w, x) >= 0) return 0;
+  if (hx_qp_most_violated(p, w, x) >= 0) return 0;
   for (i = 0; i < me + p->mi; ++i) y[i] = 0;
   for (k = 0; k < m; ++k) y[k < me ? k : me + guess[k - me]] = u[k];
   return 1;
