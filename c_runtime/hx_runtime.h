@@ -45,13 +45,14 @@ typedef uint64_t hx_rt_bits;
 /* 1 if all n values have magnitude below the value whose pattern is `limit` (HX_RT_POW2_BITS, or
  * HX_RT_EXPONENT for "finite"), else 0. NaNs are never below. n <= 0 gives 1. */
 static inline int hx_rt_all_below(const hx_real *v, int n, hx_rt_bits limit) {
-  int i, bad = 0;
+  hx_rt_bits bad = 0;   /* as wide as the patterns, so that the loop vectorises (one lane per value) */
+  int i;
   for (i = 0; i < n; ++i) {
     hx_rt_bits b;
     memcpy(&b, &v[i], sizeof b);
-    bad |= (b & ~((hx_rt_bits)1 << (8 * sizeof b - 1))) >= limit;
+    bad |= (hx_rt_bits)((b & ~((hx_rt_bits)1 << (8 * sizeof b - 1))) >= limit);
   }
-  return !bad;
+  return bad == 0;
 }
 
 /* 1 if all n values are finite (no NaN, no +-Inf), else 0. n <= 0 gives 1. */
