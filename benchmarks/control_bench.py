@@ -50,6 +50,7 @@ def record_states(log: dict, mu: float) -> np.ndarray:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--save-run", type=Path, help="also write this run's records to this JSON file (for ranges over runs)")
     args = ap.parse_args()
     robot = load_robot(ROOT / "configs" / "hexapod_paper.toml")
     scenario = load_scenario(ROOT / "configs" / "crawl_paper.toml")
@@ -83,6 +84,9 @@ def main() -> int:
                     "median_ns": float(np.median(step)), "p99_ns": float(np.percentile(step, 99)),
                     "max_ns": float(step.max()), "max_abs_err": 0.0, "note": "Python ctypes call, measured in the run"})
     merge("control", records)
+    if args.save_run:
+        args.save_run.parent.mkdir(parents=True, exist_ok=True)
+        args.save_run.write_text(json.dumps(records, indent=1) + "\n")
     print(f"{'contender':24s} {'median us':>10s} {'p99 us':>9s} {'max us':>9s} {'max |dtau| N*m':>15s}")
     for r in records:
         print(f"{r['contender']:24s} {r['median_ns'] / 1e3:10.2f} {r['p99_ns'] / 1e3:9.2f} {r['max_ns'] / 1e3:9.2f} "
