@@ -35,15 +35,8 @@
 
 extern "C" {
 #include "hexgen.h"
-// Pinocchio + CppADCodeGen's generated C (pinocchio_cg_gen.cpp), plain and with hexgen's sincos (pcg_sc_)
-#define PCG(name) void pcg_##name(const double *x, double *y); void pcg_sc_##name(const double *x, double *y);
-PCG(leg_rnea) PCG(leg_crba_world) PCG(leg_crba_local) PCG(leg_aba_world) PCG(leg_aba_local) PCG(robot_rnea)
-#undef PCG
-// Pinocchio<casadi::SX> through CasADi's C (pinocchio_casadi_gen.cpp, pinocchio_casadi.py)
-#define PCAS(name) void pcas_##name(const double *x, double *y);
-PCAS(leg_rnea) PCAS(leg_crba_world) PCAS(leg_crba_local) PCAS(leg_aba_world) PCAS(leg_aba_local) PCAS(robot_rnea)
-#undef PCAS
 }
+#include "generated_contenders.h"
 
 namespace {
 
@@ -284,17 +277,9 @@ int main(int argc, char **argv) {
     std::copy(v.data(), v.data() + prob.nv, &xr[i * rx + prob.nq]);
     std::copy(a.data(), a.data() + prob.nv, &xr[i * rx + prob.nq + prob.nv]);
   }
-  using Kernel = void (*)(const double *, double *);
+  using generated_contenders::Kernel;
   auto m_error = [&](int i) { return maxdiff(buf, legs[i].M, kDof * kDof); };
-  struct Variant { const char *name; Kernel id, m, fd, robot; };
-  const Variant variants[] = {
-      {"pinocchio_cg", pcg_leg_rnea, pcg_leg_crba_world, pcg_leg_aba_world, pcg_robot_rnea},
-      {"pinocchio_cg_local", nullptr, pcg_leg_crba_local, pcg_leg_aba_local, nullptr},
-      {"pinocchio_cg_sincos", pcg_sc_leg_rnea, pcg_sc_leg_crba_world, pcg_sc_leg_aba_world, pcg_sc_robot_rnea},
-      {"pinocchio_cg_local_sincos", nullptr, pcg_sc_leg_crba_local, pcg_sc_leg_aba_local, nullptr},
-      {"pinocchio_casadi", pcas_leg_rnea, pcas_leg_crba_world, pcas_leg_aba_world, pcas_robot_rnea},
-      {"pinocchio_casadi_local", nullptr, pcas_leg_crba_local, pcas_leg_aba_local, nullptr}};
-  for (const Variant &var : variants) {
+  for (const generated_contenders::Variant &var : generated_contenders::kVariants) {
     const Kernel id = var.id, m = var.m, fd = var.fd, rob = var.robot;
     if (id)
       out.push_back(run(var.name, "leg_inverse_dynamics", nleg, [&, id](int i) { id(&xid[i * 3 * kDof], buf); g_sink[0] += buf[0]; },

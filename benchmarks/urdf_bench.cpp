@@ -29,14 +29,8 @@
 
 extern "C" {
 #include "hexgen.h"
-// Pinocchio + CppADCodeGen's C of the same two models (pinocchio_cg.py), plain and with hexgen's sincos
-#define PCG(name) void pcg_##name(const double *x, double *y); void pcg_sc_##name(const double *x, double *y);
-PCG(leg_rnea) PCG(leg_crba_world) PCG(leg_crba_local) PCG(leg_aba_world) PCG(leg_aba_local) PCG(robot_rnea)
-#undef PCG
-#define PCAS(name) void pcas_##name(const double *x, double *y);   // Pinocchio<casadi::SX> -> CasADi C
-PCAS(leg_rnea) PCAS(leg_crba_world) PCAS(leg_crba_local) PCAS(leg_aba_world) PCAS(leg_aba_local) PCAS(robot_rnea)
-#undef PCAS
 }
+#include "generated_contenders.h"
 
 namespace {
 
@@ -136,16 +130,8 @@ int main(int argc, char **argv) {
     std::copy(s + opq, s + opq + 2 * nv, &xfd[static_cast<size_t>(i) * 3 * nv]);
     std::copy(s + optau, s + optau + nv, &xfd[static_cast<size_t>(i) * 3 * nv + 2 * nv]);
   }
-  using Kernel = void (*)(const double *, double *);
-  struct Variant { const char *name; Kernel id, m, fd, robot; };
-  const Variant variants[] = {
-      {"pinocchio_cg", pcg_leg_rnea, pcg_leg_crba_world, pcg_leg_aba_world, pcg_robot_rnea},
-      {"pinocchio_cg_local", nullptr, pcg_leg_crba_local, pcg_leg_aba_local, nullptr},
-      {"pinocchio_cg_sincos", pcg_sc_leg_rnea, pcg_sc_leg_crba_world, pcg_sc_leg_aba_world, pcg_sc_robot_rnea},
-      {"pinocchio_cg_local_sincos", nullptr, pcg_sc_leg_crba_local, pcg_sc_leg_aba_local, nullptr},
-      {"pinocchio_casadi", pcas_leg_rnea, pcas_leg_crba_world, pcas_leg_aba_world, pcas_robot_rnea},
-      {"pinocchio_casadi_local", nullptr, pcas_leg_crba_local, pcas_leg_aba_local, nullptr}};
-  for (const Variant &var : variants) {
+  using generated_contenders::Kernel;
+  for (const generated_contenders::Variant &var : generated_contenders::kVariants) {
     const Kernel id = var.id, m = var.m, fd = var.fd, rk = var.robot;
     if (nq != nv) break;   // a leg with a continuous joint: the leg functions' x layout above does not hold
     if (id)

@@ -162,18 +162,32 @@ static int hx_fdp_outputs_finite(const hx_fdp_output *out) {
 
 static hx_real hx_norm3(const hx_real *v) { return hx_sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
+/* 1 if free foot force fj keeps its contact bound and every friction facet within HX_FDP_CHECK_TOL of
+ * the force scale `scale` (hx_fdp.h). */
+static int hx_fdp_foot_rows_hold(const hx_fdp_input *in, const hx_real *fj, int sides, hx_real scale) {
+  int r;
+  if (fj[2] < in->f_min - HX_FDP_CHECK_TOL * (scale + in->f_min)) return 0;
+  for (r = 0; r < sides; ++r) {
+    hx_real lhs = hx_facets[sides - 3][r][0] * fj[0] + hx_facets[sides - 3][r][1] * fj[1];
+    hx_real rhs = in->mu * hx_facet_apothem[sides - 3] * fj[2];
+    if (lhs > rhs + HX_FDP_CHECK_TOL * (1 + in->mu) * scale) return 0;
+  }
+  return 1;
+}
+
 /* 1 if the forces out->f satisfy what hx_fdp.h promises for HX_OK, each within HX_FDP_CHECK_TOL of its
  * scale: equilibrium (N, N*m), every torque limit (N*m) of a supporting leg, every friction facet and the
  * contact bound (N) of each free foot, and finite outputs. Checked on the forces themselves, not on the
  * QP's scaled variables, so round-off allowances inside the solver can never turn into newtons here.
- * The friction and contact rows take the problem's force scale (the equilibrium's, complete after the
- * first loop), not the foot's own: the feet's forces come out of one solve, whose round-off is relative
- * to the total force, so a foot carrying 0.03 N of a 100 N robot has errors of the robot's size (in float
- * ~1e-6 of it; a per-foot scale refused such states of a recorded walk). */
+ * The friction and contact rows take the problem's force scale, not the foot's own: the feet's forces
+ * come out of one solve, whose round-off is relative to the total force, so a foot carrying 0.03 N of a
+ * 100 N robot has errors of the robot's size (in float ~1e-6 of it; a per-foot scale refused such states
+ * of a recorded walk). The scale is complete only after the loop over the feet; a row that passes with
+ * the part summed so far passes with the whole, so only a row that does not is checked again after it. */
 static int hx_fdp_postcondition(const hx_fdp_input *in, const hx_fdp_output *out, const hx_fdp_workspace *ws,
                                 const hx_real *tau_max, int sides) {
   hx_real s[6], force_scale = 1, moment_scale = 1;
-  int j, k, r;
+  int j, k, r, again = 0;
   if (!hx_fdp_outputs_finite(out)) return 0;
   for (k = 0; k < 6; ++k) s[k] = in->wrench[k];
   for (k = 0; k < 3; ++k) {
@@ -194,17 +208,12 @@ static int hx_fdp_postcondition(const hx_fdp_input *in, const hx_fdp_output *out
       hx_real t0 = in->tau_offset ? in->tau_offset[j * HX_LEG_DOF + r] : 0, tm = tau_max[j * HX_LEG_DOF + r];
       if (hx_fabs(t0 + t) > tm + HX_FDP_CHECK_TOL * (1 + tm + hx_fabs(t0) + col * fn)) return 0;
     }
+    if (hx_bit(in->fixed_mask, j)) continue;   /* fixed feet carry the given transfer * f_prev */
+    again |= !hx_fdp_foot_rows_hold(in, fj, sides, force_scale);
   }
-  for (j = 0; j < HX_NUM_LEGS; ++j) {
-    const hx_real *fj = out->f + 3 * j;
-    /* fixed feet carry the given transfer * f_prev */
-    if (!hx_bit(in->contact_mask, j) || hx_bit(in->fixed_mask, j)) continue;
-    if (fj[2] < in->f_min - HX_FDP_CHECK_TOL * (force_scale + in->f_min)) return 0;
-    for (r = 0; r < sides; ++r) {
-      hx_real lhs = hx_facets[sides - 3][r][0] * fj[0] + hx_facets[sides - 3][r][1] * fj[1];
-      hx_real rhs = in->mu * hx_facet_apothem[sides - 3] * fj[2];
-      if (lhs > rhs + HX_FDP_CHECK_TOL * (1 + in->mu) * force_scale) return 0;
-    }
+  for (j = 0; again && j < HX_NUM_LEGS; ++j) {
+    if (hx_bit(in->contact_mask, j) && !hx_bit(in->fixed_mask, j) &&
+        !hx_fdp_foot_rows_hold(in, out->f + 3 * j, sides, force_scale)) return 0;
   }
   for (k = 0; k < 3; ++k) {
     if (hx_fabs(s[k]) > HX_FDP_CHECK_TOL * force_scale || hx_fabs(s[3 + k]) > HX_FDP_CHECK_TOL * moment_scale) return 0;
