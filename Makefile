@@ -79,6 +79,7 @@ bench: deps-bench $(PY)
 	$(PY) benchmarks/generation.py
 	$(PY) benchmarks/plot_generation.py
 	$(PY) benchmarks/dynamics_bench.py
+	$(PY) benchmarks/dynamics_bench.py --config configs/quadruped_4dof.toml
 	$(PY) benchmarks/plot_dynamics.py
 	$(PY) benchmarks/textbook_rnea.py
 	$(PY) benchmarks/fdp_bench.py
