@@ -29,6 +29,21 @@ LEG_FUNCTIONS = {"leg_inverse_dynamics": "pcg_leg_rnea", "leg_mass_matrix": "pcg
                  "leg_forward_dynamics_local": "pcg_leg_aba_local", "robot_inverse_dynamics": "pcg_robot_rnea"}
 
 
+# issue 16's targets against the generated contenders (ratio contender / hexgen, every leg function and the
+# robot ID; Pinocchio<casadi::SX> has none of its own and is held to plain Pinocchio-CG's)
+GENERATED_TARGETS = {"pinocchio_cg": 2.5, "pinocchio_cg_sincos": 1.5, "pinocchio_casadi": 2.5}
+
+
+def local_twin(contender: str) -> str:
+    """The name of a generated contender's local-convention variant (M and FD are generated in both of
+    Pinocchio's conventions): pinocchio_cg -> pinocchio_cg_local, pinocchio_cg_sincos ->
+    pinocchio_cg_local_sincos, pinocchio_casadi -> pinocchio_casadi_local."""
+    for code in ("pinocchio_cg", "pinocchio_casadi"):
+        if contender.startswith(code):
+            return contender.replace(code, code + "_local", 1)
+    raise ValueError(f"{contender} is not a generated contender")
+
+
 def generator(build: Path) -> Path:
     """The compiled generator, rebuilt only when its source changes (Pinocchio's templates on the AD scalar
     take ~2.5 min to compile)."""

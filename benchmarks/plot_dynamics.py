@@ -15,6 +15,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "benchmarks"))
+from pinocchio_cg import GENERATED_TARGETS, local_twin  # noqa: E402
 FUNCTIONS = [("leg_fk", "leg FK"), ("leg_jacobian", "leg J"), ("leg_mass_matrix", "leg M"), ("leg_bias", "leg H"),
              ("leg_inverse_dynamics", "leg ID"), ("leg_inverse_dynamics_loaded", "leg ID, foot\nforce"),
              ("leg_forward_dynamics", "leg FD"),
@@ -23,15 +25,13 @@ CONTENDERS = [("hexgen", "hexgen (generated C)"), ("pinocchio", "Pinocchio"), ("
               ("pinocchio_cg_sincos", "Pinocchio-CG, hexgen's sincos"), ("pinocchio_casadi", "Pinocchio<casadi::SX>"),
               ("mujoco", "MuJoCo")]
 TARGETS = {"leg_mass_matrix": 8, "leg_inverse_dynamics": 8, "leg_forward_dynamics": 8, "robot_inverse_dynamics": 5}
-CG_TARGETS = {"pinocchio_cg": 2.5, "pinocchio_cg_sincos": 1.5, "pinocchio_casadi": 2.5}   # issue 16: leg ID, M, FD, robot ID
 
 
 def best(median: dict, who: str, f: str) -> float:
     """A contender's median, for generated Pinocchio the faster of its world and local conventions (M, FD)."""
     values = [median.get((who, f), np.nan)]
-    for code in ("pinocchio_cg", "pinocchio_casadi"):
-        if who.startswith(code):
-            values.append(median.get((who.replace(code, code + "_local"), f), np.nan))
+    if who in GENERATED_TARGETS:
+        values.append(median.get((local_twin(who), f), np.nan))
     return float(np.nanmin(values)) if np.any(np.isfinite(values)) else np.nan
 
 
@@ -57,7 +57,7 @@ def main() -> int:
         for i, (f, _) in enumerate(FUNCTIONS):
             if np.isfinite(ratio[i]):
                 ax[1].text(xs[i], ratio[i], f"{ratio[i]:.1f}", ha="center", va="bottom", fontsize=6)
-            target = TARGETS.get(f) if who == "pinocchio" else CG_TARGETS[who] if f in TARGETS else None
+            target = TARGETS.get(f) if who == "pinocchio" else GENERATED_TARGETS[who] if f in TARGETS else None
             if target:
                 ax[1].plot([xs[i] - width / 2, xs[i] + width / 2], [target] * 2, "k-", lw=2,
                            label="target" if (f, who) == ("leg_mass_matrix", "pinocchio") else None)

@@ -47,9 +47,6 @@ from test_urdf_import import REAL_ROBOTS, robots_folder  # noqa: E402
 
 DEFAULT = ("a1", "solo12", "anymal_b", "hyq")
 TARGETS = {"leg_inverse_dynamics": 8.0, "leg_mass_matrix": 8.0, "leg_forward_dynamics": 8.0, "robot_inverse_dynamics": 5.0}
-# issue 16: against Pinocchio's own generated code, plain and with hexgen's sincos (every function)
-# (Pinocchio<casadi::SX> has no target of its own; it is reported beside them, target 2.5x as plain CG)
-CG_TARGETS = {"pinocchio_cg": 2.5, "pinocchio_cg_sincos": 1.5, "pinocchio_casadi": 2.5}
 GENERATOR_DIR = ROOT / "build" / "bench_dynamics"   # the Pinocchio-CG generator, shared with dynamics_bench
 G = np.array([0.0, 0.0, -9.81])
 
@@ -158,8 +155,7 @@ def generated_contenders(folder: Path, leg_dof: int, robot_joints: int) -> list[
 def ratios(times: dict, contender: str, function: str) -> tuple[str, np.ndarray]:
     """Per-pass ratios contender / hexgen; for a contender with a local-convention twin (Pinocchio-CG's M and
     FD) the convention with the lower median time, named in the first element."""
-    local = contender.replace("_cg", "_cg_local") if "_cg" in contender else contender + "_local"
-    names = [c for c in (contender, local) if (c, function) in times]
+    names = [c for c in (contender, pinocchio_cg.local_twin(contender)) if (c, function) in times]
     best = min(names, key=lambda c: np.median(times[(c, function)]))
     return best, np.array(times[(best, function)]) / np.array(times[("hexgen", function)])
 
@@ -201,7 +197,7 @@ def measure(name: str, n_states: int, repeats: int, folder: Path) -> dict:
                                     "ratio_median": float(np.median(r)), "ratio_min": float(r.min()),
                                     "ratio_max": float(r.max()), "target": target, "met": bool(np.median(r) >= target),
                                     "hexgen_ops": ops[("hexgen", fn)], "generated": {}}
-        for contender, cg_target in CG_TARGETS.items():
+        for contender, cg_target in pinocchio_cg.GENERATED_TARGETS.items():
             best, r = ratios(times, contender, fn)
             f["generated"][contender] = {"convention": best, "ns": float(np.median(times[(best, fn)])), "ops": ops[(best, fn)],
                                          "ratio_median": float(np.median(r)), "ratio_min": float(r.min()),
