@@ -187,7 +187,8 @@ static int hx_fdp_foot_rows_hold(const hx_fdp_input *in, const hx_real *fj, int 
 static int hx_fdp_postcondition(const hx_fdp_input *in, const hx_fdp_output *out, const hx_fdp_workspace *ws,
                                 const hx_real *tau_max, int sides) {
   hx_real s[6], force_scale = 1, moment_scale = 1;
-  int j, k, r, again = 0;
+  unsigned again = 0;   /* free feet whose rows failed against the partial scale */
+  int j, k, r;
   if (!hx_fdp_outputs_finite(out)) return 0;
   for (k = 0; k < 6; ++k) s[k] = in->wrench[k];
   for (k = 0; k < 3; ++k) {
@@ -209,11 +210,10 @@ static int hx_fdp_postcondition(const hx_fdp_input *in, const hx_fdp_output *out
       if (hx_fabs(t0 + t) > tm + HX_FDP_CHECK_TOL * (1 + tm + hx_fabs(t0) + col * fn)) return 0;
     }
     if (hx_bit(in->fixed_mask, j)) continue;   /* fixed feet carry the given transfer * f_prev */
-    again |= !hx_fdp_foot_rows_hold(in, fj, sides, force_scale);
+    if (!hx_fdp_foot_rows_hold(in, fj, sides, force_scale)) again |= 1u << j;
   }
-  for (j = 0; again && j < HX_NUM_LEGS; ++j) {
-    if (hx_bit(in->contact_mask, j) && !hx_bit(in->fixed_mask, j) &&
-        !hx_fdp_foot_rows_hold(in, out->f + 3 * j, sides, force_scale)) return 0;
+  for (j = 0; again != 0 && j < HX_NUM_LEGS; ++j) {
+    if (hx_bit(again, j) && !hx_fdp_foot_rows_hold(in, out->f + 3 * j, sides, force_scale)) return 0;
   }
   for (k = 0; k < 3; ++k) {
     if (hx_fabs(s[k]) > HX_FDP_CHECK_TOL * force_scale || hx_fabs(s[3 + k]) > HX_FDP_CHECK_TOL * moment_scale) return 0;
