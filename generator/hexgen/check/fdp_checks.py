@@ -44,12 +44,11 @@ def fdp_scenes(robot, samples: int, seed: int):
         yield masks[k % len(masks)], q, foot, J, W, tau_max, float(robot.friction)
 
 
-def promise_violation(contact, foot, J, wrench, mu, tau_max, f, sides: int = 4, f_min: float = 0.0,
-                      fixed=()) -> float:
-    """Largest violation of what hx_fdp.h promises for HX_OK, each constraint divided by its scale as the
-    header states it (so <= HX_FDP_CHECK_TOL means kept): equilibrium, torque limits (with -J^T f from the
-    given Jacobians, e.g. the NumPy reference's), friction facets and f_min of the free (not fixed) feet
-    against the problem's force scale 1 + |W force|_1 + sum |f_j|, and finiteness (inf if not)."""
+def promise_violation(contact, foot, J, wrench, mu, tau_max, f, sides: int = 4, f_min: float = 0.0) -> float:
+    """Largest violation of what hx_fdp.h promises for HX_OK (no fixed feet), each constraint divided by its
+    scale as the header states it (so <= HX_FDP_CHECK_TOL means kept): equilibrium, torque limits (with
+    -J^T f from the given Jacobians, e.g. the NumPy reference's), friction facets and f_min against the
+    problem's force scale 1 + |W force|_1 + sum |f_j|, and finiteness (inf if not)."""
     f = np.asarray(f, float).reshape(-1, 3)
     if not np.all(np.isfinite(f)):
         return float("inf")
@@ -66,9 +65,7 @@ def promise_violation(contact, foot, J, wrench, mu, tau_max, f, sides: int = 4, 
         tm = np.asarray(tau_max[j], float)
         excess = np.abs(-np.asarray(J[j]).T @ f[j]) - tm
         worst = max(worst, float(np.max(excess / (1 + tm + np.linalg.norm(J[j], axis=0) * fn))))
-    for j in contact:
-        if j in fixed:
-            continue
+    for j in contact:   # fs is complete now
         worst = max(worst, (f_min - f[j][2]) / (fs + f_min))
         worst = max(worst, float(np.max(c * f[j][0] + sn * f[j][1] - mu * ap * f[j][2])) / ((1 + mu) * fs))
     return max(worst, float(np.max(np.abs(s[:3]))) / fs, float(np.max(np.abs(s[3:]))) / ms)
