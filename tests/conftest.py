@@ -7,6 +7,7 @@ import os
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from hexgen.build.model import build_model
@@ -33,6 +34,38 @@ def paper(tmp_path_factory):
 @pytest.fixture(scope="session")
 def quadruped(tmp_path_factory):
     return build_library(QUADRUPED, tmp_path_factory.mktemp("quadruped"))
+
+
+def _perturbed_prior(robot, path, seed=42):
+    """masses x(1 +- 20 %), centres of mass +- 1 cm, inertias x(1 +- 30 %), rotor inertias x(1 +- 50 %)."""
+    from hexgen.identify.bench import perturbed_description
+    path.write_text(perturbed_description(PAPER.read_text(), robot, seed))
+    return load_robot(path)
+
+
+@pytest.fixture(scope="session")
+def bench(paper, tmp_path_factory):
+    """(truth, prior robot, folder): the paper's hexapod as the truth, a perturbed prior.toml, its planned
+    excitation exc.npz and the MuJoCo bench's log of it bench.npz in folder (tests/test_identify.py, and the
+    installed wheel's identify in tests/test_install.py)."""
+    from hexgen.cli import main
+    from hexgen.identify.bench import bench_log
+    from hexgen.identify.excitation import Excitation
+    truth, _, _ = paper
+    folder = tmp_path_factory.mktemp("identify")
+    prior = _perturbed_prior(truth, folder / "prior.toml")
+    assert main(["identify", str(folder / "prior.toml"), "--plan-excitation", "-o", str(folder / "exc.npz"), "-q"]) == 0
+    z = np.load(folder / "exc.npz")
+    trajs = [Excitation(float(z["period"]), z["centre"][j], z["a"][j], z["b"][j]) for j in range(truth.num_legs)]
+    q, _, _ = trajs[0].at(z["t"])
+    lower = [jt.lower.radians for jt in truth.legs[0].model.joints]
+    upper = [jt.upper.radians for jt in truth.legs[0].model.joints]
+    assert np.all(q >= np.array(lower)) and np.all(q <= np.array(upper))          # within the limits
+    _, prior_lib = build_model(prior, folder / "prior_lib")
+    log = bench_log(truth, lambda j, q, qd, qdd, g: prior_lib.leg_inverse_dynamics(j, q, qd, qdd, g, np.zeros(3)),
+                    trajs, duration=20.0)
+    np.savez(folder / "bench.npz", **log)
+    return truth, prior, folder
 
 
 # Every legged robot of example-robot-data whose legs are serial revolute chains (the others have arms,

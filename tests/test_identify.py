@@ -6,6 +6,7 @@ and the test's own parameter conversion), plus the bad logs the issue lists."""
 from __future__ import annotations
 
 import csv
+import os
 from pathlib import Path
 
 import numpy as np
@@ -22,32 +23,6 @@ from hexgen.identify.excitation import Excitation
 from conftest import PAPER
 
 G = np.array([0.0, 0.0, -9.81])
-
-
-def _perturbed_prior(robot, path, seed=42):
-    """masses x(1 +- 20 %), centres of mass +- 1 cm, inertias x(1 +- 30 %), rotor inertias x(1 +- 50 %)."""
-    path.write_text(perturbed_description(PAPER.read_text(), robot, seed))
-    return load_robot(path)
-
-
-@pytest.fixture(scope="module")
-def bench(paper, tmp_path_factory):
-    """(truth, prior robot, prior file, bench log file, folder)."""
-    truth, _, _ = paper
-    folder = tmp_path_factory.mktemp("identify")
-    prior = _perturbed_prior(truth, folder / "prior.toml")
-    assert main(["identify", str(folder / "prior.toml"), "--plan-excitation", "-o", str(folder / "exc.npz"), "-q"]) == 0
-    z = np.load(folder / "exc.npz")
-    trajs = [Excitation(float(z["period"]), z["centre"][j], z["a"][j], z["b"][j]) for j in range(truth.num_legs)]
-    q, _, _ = trajs[0].at(z["t"])
-    lower = [jt.lower.radians for jt in truth.legs[0].model.joints]
-    upper = [jt.upper.radians for jt in truth.legs[0].model.joints]
-    assert np.all(q >= np.array(lower)) and np.all(q <= np.array(upper))          # within the limits
-    _, prior_lib = build_model(prior, folder / "prior_lib")
-    log = bench_log(truth, lambda j, q, qd, qdd, g: prior_lib.leg_inverse_dynamics(j, q, qd, qdd, g, np.zeros(3)),
-                    trajs, duration=20.0)
-    np.savez(folder / "bench.npz", **log)
-    return truth, prior, folder
 
 
 def test_identification_recovers_the_true_base_parameters(bench, capsys):
@@ -143,6 +118,114 @@ def test_bad_logs_are_refused_with_the_field_and_the_fix(bench, tmp_path, capsys
         err = capsys.readouterr().err
         assert field in err and problem in err and "fix:" in err and "Traceback" not in err, (path.name, err)
         assert not out.exists()                       # never a description from an unidentifiable fit
+
+
+def _log_variants(z, tmp_path, names):
+    """(file, field, words in the problem or fix) of logs a bench cannot have produced, or files that are no log."""
+    out = []
+
+    def npz(name, field, words, **change):
+        d = {k: z[k] for k in ("t", "q", "tau")}
+        d.update(change)
+        np.savez(tmp_path / name, **d)
+        out.append((tmp_path / name, field, words))
+    swapped = z["tau"].copy()
+    swapped[:, [1, 2]] = swapped[:, [2, 1]]
+    npz("sign.npz", "'tau'", "sign is flipped", tau=-z["tau"])
+    npz("mNm.npz", "'tau'", "mN*m", tau=1e3 * z["tau"])
+    npz("swapped.npz", "'tau'", "joint order", tau=swapped)
+    npz("noise.npz", "'tau'", "do not follow the prior model",
+        tau=np.random.default_rng(0).normal(scale=z["tau"].std(), size=z["tau"].shape))
+    npz("huge.npz", "'tau'", "no robot joint", tau=1e200 * z["tau"])
+    npz("ms.npz", "'t'", "time stamps in ms", t=1e3 * z["t"])
+    npz("complex.npz", "'q'", "not real numbers", q=z["q"] + 0.01j)
+    npz("nan_t.npz", "'t'", "NaN", t=np.where(np.arange(len(z["t"])) == 7, np.nan, z["t"]))
+    npz("one.npz", "'t'", "only 1 sample", t=z["t"][:1], q=z["q"][:1], tau=z["tau"][:1])
+    npz("none.npz", "'t'", "only 0 samples", t=z["t"][:0], q=z["q"][:0], tau=z["tau"][:0])
+    (tmp_path / "empty.npz").write_bytes(b"")
+    out.append((tmp_path / "empty.npz", "'(file)'", "is empty"))
+    (tmp_path / "garbage.npz").write_bytes(bytes(range(256)) * 8)
+    out.append((tmp_path / "garbage.npz", "'(file)'", "not an NPZ archive"))
+    np.savez(tmp_path / "pickled.npz", t=z["t"], q=np.array([object()] * 3, dtype=object), tau=z["tau"])
+    out.append((tmp_path / "pickled.npz", "'(file)'", "not an NPZ archive"))
+    _write_csv(tmp_path / "text.npz", z["t"][:50], z["q"][:50], z["tau"][:50], names)
+    out.append((tmp_path / "text.npz", "'(file)'", "not an NPZ archive"))
+    (tmp_path / "npz.csv").write_bytes((tmp_path / "sign.npz").read_bytes())
+    out.append((tmp_path / "npz.csv", "'(file)'", "binary"))
+    _write_csv(tmp_path / "header.csv", z["t"][:0], z["q"][:0], z["tau"][:0], names)
+    out.append((tmp_path / "header.csv", "'rows'", "only a header"))
+    _write_csv(tmp_path / "latin1.csv", z["t"][:50], z["q"][:50], z["tau"][:50], names)
+    (tmp_path / "latin1.csv").write_bytes((tmp_path / "latin1.csv").read_bytes().replace(b"t,", "\xe9t\xe9,".encode("latin-1"), 1))
+    out.append((tmp_path / "latin1.csv", "'(file)'", "not UTF-8"))
+    _write_csv(tmp_path / "ragged.csv", z["t"][:50], z["q"][:50], z["tau"][:50], names)
+    lines = (tmp_path / "ragged.csv").read_text().splitlines()
+    lines[5] = lines[5].rsplit(",", 1)[0]
+    (tmp_path / "ragged.csv").write_text("\n".join(lines) + "\n")
+    out.append((tmp_path / "ragged.csv", "'line 6'", "values under a header"))
+    return out
+
+
+def test_logs_no_bench_can_give_are_refused_with_the_likely_cause(bench, tmp_path, capsys):
+    """Issue 29: a flipped sign, mN*m, swapped columns, pure noise, 1e200 N*m, time in ms, complex angles were
+    identified with exit 0 (written models 90-91,000 % off); empty, garbage, pickled or mislabelled files
+    were internal errors. Each is one line naming the field, the likely cause, and nothing is written."""
+    _, _, folder = bench
+    z = dict(np.load(folder / "bench.npz"))
+    names = [str(x) for x in z["joint_names"]]
+    for path, field, words in _log_variants(z, tmp_path, names):
+        out = tmp_path / "out.toml"
+        code = main(["identify", str(folder / "prior.toml"), str(path), "-o", str(out), "-q"])
+        err = capsys.readouterr().err
+        assert code == 2 and field in err and words in err and "Traceback" not in err, (path.name, err)
+        assert "internal error" not in err and len(err.strip().splitlines()) == 3, (path.name, err)
+        assert not out.exists(), path.name
+    code = main(["identify", str(folder / "prior.toml"), str(folder / "bench.npz"), "-o", str(tmp_path / "o.toml"),
+                 "--cutoff", "1e-6", "-q"])
+    err = capsys.readouterr().err
+    assert code == 2 and "'--cutoff'" in err and "Traceback" not in err, err
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["--period", "0"], "outside"), (["--period", "nan"], "outside"), (["--period", "-10"], "outside"),
+    (["--rate", "0"], "outside"), (["--rate", "nan"], "outside"), (["--rate", "1e9"], "outside"),
+])
+def test_plan_excitation_options_are_range_checked(argv, words, tmp_path, capsys):
+    with pytest.raises(SystemExit) as e:   # argparse's usage error, before anything is built
+        main(["identify", str(PAPER), "--plan-excitation", "-o", str(tmp_path / "e.npz"), *argv])
+    err = capsys.readouterr().err
+    assert e.value.code == 2 and words in err and "Traceback" not in err, err
+    assert not (tmp_path / "e.npz").exists()
+
+
+def test_a_joint_range_too_narrow_to_excite_is_refused(tmp_path, capsys):
+    narrow = tmp_path / "narrow.toml"
+    text = PAPER.read_text()
+    import re
+    text = re.sub(r'upper = "[^"]*"', 'upper = "3 deg"', re.sub(r'lower = "[^"]*"', 'lower = "-3 deg"', text))
+    narrow.write_text(re.sub(r'stand = "[^"]*"', 'stand = "0 deg"', text))
+    code = main(["identify", str(narrow), "--plan-excitation", "-o", str(tmp_path / "e.npz"), "-q"])
+    err = capsys.readouterr().err
+    assert code == 2 and "too narrow to excite" in err and "Traceback" not in err, err
+
+
+def test_outputs_are_never_written_over_inputs(bench, tmp_path, capsys):
+    """`-o` naming the log, the prior or (through another spelling) the same file: refused, the input untouched."""
+    _, _, folder = bench
+    for name in ("prior.toml", "bench.npz"):
+        (tmp_path / name).write_bytes((folder / name).read_bytes())
+    before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
+    for argv in (["prior.toml", "bench.npz", "-o", "bench.npz"], ["prior.toml", "bench.npz", "-o", "./sub/../prior.toml"],
+                 ["prior.toml", "--plan-excitation", "-o", str(tmp_path / "prior.toml")]):
+        (tmp_path / "sub").mkdir(exist_ok=True)
+        cwd = os.getcwd()
+        os.chdir(tmp_path)
+        try:
+            code = main(["identify", *argv, "-q"])
+        finally:
+            os.chdir(cwd)
+        err = capsys.readouterr().err
+        assert code == 2 and "would replace it" in err, (argv, err)
+    assert {p.name: p.read_bytes() for p in tmp_path.iterdir() if p.is_file()} == before
 
 
 def test_a_csv_log_identifies_like_the_npz(bench, tmp_path, capsys):
