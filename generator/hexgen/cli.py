@@ -130,6 +130,10 @@ def write_file_atomically(path: Path, text: str, flag: str) -> None:
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)
+        # mkstemp makes the file 0600: give it the mode a plain open() would (the umask's), or the old file's
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, path.stat().st_mode & 0o7777 if path.exists() else 0o666 & ~umask)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
@@ -139,7 +143,9 @@ def write_file_atomically(path: Path, text: str, flag: str) -> None:
 
 def cmd_export(args) -> int:
     from .description import load_robot
+    from .emit.writer import refuse_overwriting_inputs
     from .export import robot_to_mjcf, robot_to_urdf
+    refuse_overwriting_inputs(args.output, {"robot description": args.config})
     robot = load_robot(args.config)
     text = robot_to_urdf(robot) if args.format == "urdf" else robot_to_mjcf(robot, fixed_base=args.fixed_base)
     out = Path(args.output)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import hashlib
 import sys
 import tempfile
@@ -12,6 +13,10 @@ import numpy as np
 MAX_CONDITION = 1e3       # of the observation matrix, columns scaled: above it the fit is refused
 MIN_SAMPLES = 500        # fewer cannot be filtered, split and fitted
 MAX_REL_STD = 20.0        # % : a base parameter with a larger relative standard deviation is reported
+# What a bench log of a rigid robot gives (docs/identification.md: held-out errors <= 2 % with sensor noise):
+MAX_HELDOUT = 0.10        # least squares held-out error above this: the model does not explain the log
+CONSISTENT_SLACK = 0.005  # the consistent fit may be worse than least squares by 2x + this, no more
+MASS_FACTOR = 3.0         # identified link masses beyond x3 or /3 of the prior's are refused
 
 
 def register(sub) -> None:
@@ -23,13 +28,28 @@ def register(sub) -> None:
                    help="the updated description (TOML); with --plan-excitation the trajectory (NPZ)")
     p.add_argument("--plan-excitation", action="store_true",
                    help="write a Fourier-series joint trajectory within the limits that excites every base parameter")
-    p.add_argument("--period", type=float, default=10.0, help="excitation period (s) [10]")
-    p.add_argument("--rate", type=float, default=1000.0, help="sample rate of the planned trajectory (Hz) [1000]")
+    p.add_argument("--period", type=_number_in(1.0, 1000.0, "s"), default=10.0, help="excitation period (s) [10]")
+    p.add_argument("--rate", type=_number_in(10.0, 1e5, "Hz"), default=1000.0,
+                   help="sample rate of the planned trajectory (Hz) [1000]")
     p.add_argument("--holdout", type=float, default=0.25, help="share of the log (its end) kept out of the fit [0.25]")
     p.add_argument("--cutoff", type=float, help="low-pass cut-off (Hz) [the log's rate / 200]")
-    p.add_argument("--torque-constant", type=float, help="N*m/A at the joint, when the log has motor currents")
+    p.add_argument("--torque-constant", type=_number_in(1e-9, 1e6, "N*m/A"),
+                   help="N*m/A at the joint, when the log has motor currents")
     p.add_argument("-q", "--quiet", action="store_true")
     p.set_defaults(func=cmd_identify)
+
+
+def _number_in(lo: float, hi: float, unit: str):
+    """An argparse type: a finite number in [lo, hi] (a planned trajectory of period x rate samples is allocated)."""
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a number ({unit})") from None
+        if not lo <= value <= hi:   # also nan and inf
+            raise argparse.ArgumentTypeError(f"{text} is outside {lo:g} .. {hi:g} {unit}")
+        return value
+    return parse
 
 
 def _say(quiet):
@@ -39,31 +59,47 @@ def _say(quiet):
 def cmd_identify(args) -> int:
     from .build.model import build_model
     from .description import DescriptionError, load_robot
-    from .identify.log import LogError
+    from .emit.writer import refuse_overwriting_inputs
     say = _say(args.quiet)
+    refuse_overwriting_inputs(args.output, {"prior description": args.config, "log": args.log})
     robot = load_robot(args.config)
     if not args.plan_excitation and not args.log:
         raise DescriptionError(args.config, "log", "no log given", "pass the log to identify from, or --plan-excitation")
+    log = None if args.plan_excitation else _checked_log(robot, args)   # before minutes of building: a bad log says so at once
     with tempfile.TemporaryDirectory(prefix="hexgen-identify-") as tmp:
         say(f"generating and building {robot.name}'s regressors")
         _, lib = build_model(robot, Path(tmp))
         if args.plan_excitation:
             return _plan(robot, lib, args, say)
-        from .identify.log import read_log
-        log = read_log(args.log, robot, args.torque_constant)
-        if len(log.t) < MIN_SAMPLES:
-            raise LogError(args.log, "t", f"only {len(log.t)} samples", f"log at least {MIN_SAMPLES} (a few seconds of "
-                           "the excitation; --plan-excitation's period is 10 s)")
-        if args.cutoff is not None and not 0 < args.cutoff < 0.5 * log.rate:
-            raise LogError(args.log, "--cutoff", f"{args.cutoff:g} Hz is not below the log's Nyquist frequency "
-                           f"{0.5 * log.rate:g} Hz", f"pick a cut-off well below it, e.g. {log.rate / 200:g} Hz")
-        if not 0 < args.holdout < 0.9:
-            raise LogError(args.log, "--holdout", f"{args.holdout} is outside (0, 0.9)", "keep a quarter: --holdout 0.25")
         return _identify(robot, lib, log, args, say)
 
 
+def _checked_log(robot, args):
+    from .identify.log import LogError, read_log
+    log = read_log(args.log, robot, args.torque_constant)
+    if len(log.t) < MIN_SAMPLES:
+        raise LogError(args.log, "t", f"only {len(log.t)} samples", f"log at least {MIN_SAMPLES} (a few seconds of "
+                       "the excitation; --plan-excitation's period is 10 s)")
+    lowest = max(log.rate / 1e4, 4.0 / float(log.t[-1] - log.t[0]))   # a filter a few log lengths long at most
+    if args.cutoff is not None and not lowest <= args.cutoff < 0.5 * log.rate:
+        raise LogError(args.log, "--cutoff", f"{args.cutoff:g} Hz is outside {lowest:.3g} Hz (slower would filter "
+                       f"the motion away) .. {0.5 * log.rate:g} Hz (the log's Nyquist frequency)",
+                       f"pick a cut-off in that range, e.g. {log.rate / 200:g} Hz")
+    if not 0 < args.holdout < 0.9:
+        raise LogError(args.log, "--holdout", f"{args.holdout} is outside (0, 0.9)", "keep a quarter: --holdout 0.25")
+    return log
+
+
 def _plan(robot, lib, args, say) -> int:
-    from .identify.excitation import plan_excitation
+    from .description import DescriptionError
+    from .identify.excitation import LIMIT_MARGIN, plan_excitation
+    for model in robot.leg_models:
+        for jt in model.joints:
+            if jt.upper.radians - jt.lower.radians < 4 * LIMIT_MARGIN:
+                raise DescriptionError(args.config, f"leg_models.{model.name}.joints.{jt.name}", f"the range "
+                                       f"{jt.lower.radians:.3g} .. {jt.upper.radians:.3g} rad is too narrow to excite "
+                                       f"(the plan keeps {LIMIT_MARGIN:g} rad inside each limit and needs as much to move)",
+                                       f"give the joint at least {4 * LIMIT_MARGIN:g} rad between lower and upper")
     g = np.array([0.0, 0.0, -float(robot.gravity)])
     n = robot.leg_dof
     trajs, lines, planned = [], [], {}
@@ -136,8 +172,10 @@ def _identify(robot, lib, log, args, say) -> int:
                            "check the log's torque signs and units against the description")
         pi_c = P @ x
         identified[model.name] = link_values(x, model.dof)
-        report.append((model, fit, pi_c, {"prior": prediction_error(fit, fit.prior), "least squares": prediction_error(fit, fit.ols),
-                                          "consistent": prediction_error(fit, pi_c)}))
+        err = {"prior": prediction_error(fit, fit.prior), "least squares": prediction_error(fit, fit.ols),
+               "consistent": prediction_error(fit, pi_c)}
+        _refuse_implausible(args.log, model, fit, err, identified[model.name])
+        report.append((model, fit, pi_c, err))
     digest = hashlib.sha256(Path(args.log).read_bytes()).hexdigest()[:16]
     comment = [f"Inertial parameters identified by `hexgen identify` from {Path(args.log).name} (sha256 {digest}...),",
                f"{len(log.t)} samples at {log.rate:.0f} Hz, prior {Path(args.config).name}. Per leg model, the base parameters",
@@ -159,6 +197,42 @@ def _identify(robot, lib, log, args, say) -> int:
     _print_report(robot, report)
     print(f"wrote {args.output}: regenerate with `hexgen generate {args.output} -o FOLDER`, check with `hexgen verify {args.output}`")
     return 0
+
+
+def _likely_cause(fit) -> str:
+    """What a log that no physical robot explains most likely got wrong: the log's torques against the prior
+    model's on the held-out samples, as one factor (-1: sign flipped, 1000: mN*m, ...)."""
+    pred, y = fit.holdout_W @ fit.prior, fit.holdout_y
+    factor = float(pred @ y / max(float(pred @ pred), 1e-300))
+    alike = abs(float(np.corrcoef(pred, y)[0, 1])) > 0.8 if np.std(pred) > 0 and np.std(y) > 0 else False
+    if not alike:
+        return ("the torques do not follow the prior model's at all: check that tau holds the joint torques (not noise, "
+                "not another log's), in the description's joint order")
+    if factor < -0.3:
+        return f"the torques are about {factor:.2g} x the prior model's: their sign is flipped"
+    for scale, unit in ((1e3, "mN*m"), (1e-3, "kN*m"), (1e6, "uN*m")):
+        if 0.3 * scale <= abs(factor) <= 3 * scale:
+            return f"the torques are about {factor:.3g} x the prior model's: are they in {unit}? (tau must be in N*m)"
+    return "check the joint order of the torque columns, their units (N*m) and signs against the description"
+
+
+def _refuse_implausible(log_path, model, fit, err, links) -> None:
+    """A fit no rigid robot explains is refused, not written (issue 29: sign-flipped, mN*m, swapped-column
+    and pure-noise logs were identified with exit 0)."""
+    from .identify.log import LogError
+    where = f"leg model {model.name}"
+    if err["least squares"] > MAX_HELDOUT:
+        raise LogError(log_path, "tau", f"the rigid-body model of {where} predicts the held-out torques only to "
+                       f"{100 * err['least squares']:.1f} % RMS of their range (a bench log: <= 2 %)", _likely_cause(fit))
+    if err["consistent"] > 2 * err["least squares"] + CONSISTENT_SLACK:
+        raise LogError(log_path, "tau", f"no physically consistent parameters of {where} fit the log: "
+                       f"{100 * err['consistent']:.2f} % held-out error against the unconstrained fit's "
+                       f"{100 * err['least squares']:.2f} %", _likely_cause(fit))
+    for k, (jt, value) in enumerate(zip(model.joints, links)):
+        ratio = value["mass"] / float(jt.link.mass)
+        if not 1 / MASS_FACTOR <= ratio <= MASS_FACTOR:
+            raise LogError(log_path, "tau", f"link {k + 1} of {where} comes out at {value['mass']:.4g} kg, {ratio:.3g} x "
+                           f"the prior's {float(jt.link.mass):.4g} kg", _likely_cause(fit))
 
 
 def _print_report(robot, report) -> None:

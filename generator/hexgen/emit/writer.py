@@ -30,6 +30,18 @@ class OutputFolderError(RuntimeError):
     pass
 
 
+def refuse_overwriting_inputs(output, inputs: dict[str, object], flag: str = "-o") -> None:
+    """Raise OutputFolderError when ``output`` is one of the command's ``inputs`` ({what: path}) however it is
+    spelled (relative, absolute, through a link): writing the output would replace the input."""
+    out = Path(output)
+    if not out.exists():
+        return
+    for what, path in inputs.items():
+        if path is not None and Path(path).exists() and os.path.samefile(out, path):
+            raise OutputFolderError(f"{flag} {out} is the {what} itself: writing there would replace it (nothing "
+                                    f"was written); pass another name, e.g. {flag} {out.with_name(out.stem + '_out' + out.suffix)}")
+
+
 class WrittenFolder(type(Path())):
     """The folder written (a Path), with `kept`: the user's entries carried over from the old folder."""
     kept: tuple[str, ...] = ()
