@@ -23,7 +23,6 @@ sys.path.insert(0, str(ROOT / "tests"))
 
 from hexgen.build.host import build_host  # noqa: E402
 from hexgen.check.verify import verify  # noqa: E402
-from hexgen.description.loader import load_robot_text  # noqa: E402
 from hexgen.description.urdf_import import import_urdf  # noqa: E402
 from hexgen.emit.generate import generate  # noqa: E402
 from hexgen.emit.writer import write_tree  # noqa: E402
@@ -36,10 +35,10 @@ KINDS = ("fk", "jacobian", "mass_matrix", "bias", "inverse_dynamics", "forward_d
 def measure(name: str, samples: int) -> dict:
     urdf = robots_folder() / REAL_ROBOTS[name]
     with tempfile.TemporaryDirectory() as tmp:
-        imported = import_urdf(urdf, toml_dir=Path(tmp))
         toml = Path(tmp) / f"{name}.toml"
+        imported = import_urdf(urdf, toml_path=toml)
         toml.write_text(imported.text)
-        robot = load_robot_text(imported.text, toml)
+        robot = imported.robot
         t0 = time.perf_counter()
         result = generate(robot)
         seconds_generate = time.perf_counter() - t0

@@ -36,7 +36,6 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from hexgen.build.host import build_host  # noqa: E402
 from hexgen.check.pinocchio_reference import PinocchioRobot  # noqa: E402
-from hexgen.description.loader import load_robot_text  # noqa: E402
 from hexgen.description.urdf_import import import_urdf  # noqa: E402
 from hexgen.emit.generate import generate  # noqa: E402
 from hexgen.emit.writer import write_tree  # noqa: E402
@@ -162,10 +161,10 @@ def ratios(times: dict, contender: str, function: str) -> tuple[str, np.ndarray]
 
 def measure(name: str, n_states: int, repeats: int, folder: Path) -> dict:
     urdf = robots_folder() / REAL_ROBOTS[name]
-    imported = import_urdf(urdf, toml_dir=folder)
     toml = folder / f"{name}.toml"
+    imported = import_urdf(urdf, toml_path=toml)
     toml.write_text(imported.text)
-    robot = load_robot_text(imported.text, toml)
+    robot = imported.robot
     gen = write_tree(generate(robot).files, folder / "gen")
     build_host(gen, folder / "lib", opt="-O3 -march=native -ffp-contract=fast")
     ref = PinocchioRobot(robot)

@@ -19,9 +19,9 @@ from hexgen.description.urdf_import import import_urdf
 
 from conftest import PAPER, QUADRUPED, REAL_ROBOTS, robots_folder
 
-# MuJoCo compiles these URDFs as they are; it refuses placeholder inertias (1e-6 kg links with a zero
-# moment: ANYmal, B1, Go1, HyQ) and drops the inertia of zero-mass links (Bolt's feet).
-MUJOCO_TAKES = {"a1", "go2", "laikago", "quadruped", "solo8", "solo12"}
+# MuJoCo would refuse placeholder inertias link by link (1e-6 kg links with a zero moment: ANYmal B, B1, Go1,
+# HyQ; ANYmal C's cameras break the triangle inequality): hexgen gives it the lumped rigid bodies instead
+# (check/mujoco_urdf.lump_fixed_links), so every robot is compiled and compared.
 
 
 def _import(urdf: Path, out: Path, *extra: str) -> int:
@@ -49,7 +49,7 @@ def test_real_robot_imports_generates_and_matches_pinocchio(name, tmp_path):
     assert all(r.passed for r in pin_rows), table          # none skipped: passed means compared
     assert all(r.passed or r.skipped for r in results), table
     (mujoco_row,) = [r for r in results if r.reference == "MuJoCo (original URDF)"]
-    assert mujoco_row.passed == (name in MUJOCO_TAKES), table   # the others: skipped, with MuJoCo's reason
+    assert mujoco_row.passed, table
     print(f"{name}: import + generate + build + verify {time.perf_counter() - t0:.1f} s")
 
 
@@ -260,6 +260,21 @@ def test_a_made_up_urdf_with_meshes_imports(tmp_path):
     (_urdf(second="fixed"), "joint[L0_a]", "1 joints, the others 2"),
     (_urdf().replace('<child link="L0_2"/>', '<child link="L1_2"/>'), "joint[L1_b]", "closed kinematic loop"),
     (_urdf().replace('<parent link="L0_1"/>', '<parent link="nowhere"/>'), "joint[L0_b]", "not defined"),
+    # issue 29: one line naming the element, never NumPy arrays
+    (_urdf(x="nan"), "joint[L0_a]/origin", "nan where a finite number"),
+    (_urdf(ixx="inf"), "link[L0_1]/inertial/inertia", "inf where a finite number"),
+    # duplicate names (a second FL_l1 of 10 kg was taken silently)
+    (_urdf().replace("</robot>", '<link name="L0_1"><inertial><mass value="10"/><inertia ixx="1" iyy="1" izz="1" ixy="0" '
+                     'ixz="0" iyz="0"/></inertial></link></robot>'), "link[L0_1]", "the 2nd and the 10th <link>"),
+    (_urdf().replace('name="L1_b"', 'name="L0_b"'), "joint[L0_b]", "two <joint> elements are named 'L0_b'"),
+    # a name that would end its TOML string and line: refused, never written (TOML injection)
+    (_urdf().replace("</robot>", '<link name="cover&#10;[robot]&#10;name = &quot;x&quot;"/><joint name="c" type="fixed">'
+                     '<parent link="base"/><child link="cover&#10;[robot]&#10;name = &quot;x&quot;"/></joint></robot>'),
+     "link[9]", "control character"),
+    # found by the description's own checks: reported against the URDF element, not the unwritten TOML's field
+    (_urdf(mass=1e12), "link[L0_1]/inertial/mass", "outside the supported range"),
+    (_urdf(x="1e5"), "joint[L0_a]/origin", "outside the supported range"),
+    (_urdf(ixx=1e10), "link[L0_1]/inertial/inertia", "triangle inequality"),
 ])
 def test_bad_urdf_gets_one_line_error_and_no_output(tmp_path, capsys, text, element, words):
     urdf = tmp_path / "bad.urdf"
@@ -268,7 +283,8 @@ def test_bad_urdf_gets_one_line_error_and_no_output(tmp_path, capsys, text, elem
     assert _import(urdf, out) == 2
     err = capsys.readouterr().err
     assert "Traceback" not in err and str(urdf) in err and f"'{element}'" in err and words in err, err
-    assert "fix:" in err
+    assert "fix:" in err and len(err.strip().splitlines()) == 3, err   # heading, the element's line, the fix
+    assert "robot.toml" not in err and "out.toml" not in err and "leg_models" not in err, err
     assert not out.exists() and list(tmp_path.iterdir()) == [urdf]
     with pytest.raises(DescriptionError):
         import_urdf(urdf)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 from pathlib import Path
@@ -23,23 +24,27 @@ def register(sub, write_file_atomically) -> None:
 
 def cmd_import(args, write_file_atomically) -> int:
     from .description.errors import DescriptionError
-    from .description.loader import load_robot_text
     from .description.urdf_import import import_urdf
     from .description.urdf_legs import parse_vector
+    from .emit.writer import refuse_overwriting_inputs
     t0 = time.perf_counter()
     urdf, out = Path(args.urdf), Path(args.output)
+    refuse_overwriting_inputs(out, {"input URDF": urdf})
     freeze = {}
     for item in args.freeze:
         name, _, value = item.partition("=")
         try:
             freeze[name] = float(value) if value else 0.0
         except ValueError:
-            raise DescriptionError(urdf, f"--freeze {item}", f"{value!r} is not an angle in rad", "write --freeze JOINT=0.5") from None
+            freeze[name] = math.nan
+        if not math.isfinite(freeze[name]):
+            raise DescriptionError(urdf, f"--freeze {item}", f"{value!r} is not a finite angle in rad",
+                                   f"write e.g. --freeze {name or 'JOINT'}=0.5") from None
     foot = parse_vector(urdf, "--foot-offset", args.foot_offset) if args.foot_offset else None
     legs = tuple(p for p in (args.legs or "").split(",") if p)
     command = "hexgen import " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["import"] else "hexgen import"
-    result = import_urdf(urdf, legs=legs, freeze=freeze, foot_offset=foot, toml_dir=out.parent, command=command)
-    robot = load_robot_text(result.text, out)    # the ordinary loader's checks, before anything is written
+    result = import_urdf(urdf, legs=legs, freeze=freeze, foot_offset=foot, toml_path=out, command=command)
+    robot = result.robot    # the ordinary loader's checks passed, before anything is written
     write_file_atomically(out, result.text, "-o")
     if not args.quiet:
         for line in result.summary:

@@ -24,7 +24,8 @@ def _massless_with_inertia(link) -> bool:
 
 def stripped_urdf(robot: Robot):
     """The original URDF's element tree without what MuJoCo need not (or cannot) read: visual and
-    collision elements (their meshes need not be installed) and simulator-specific tags."""
+    collision elements (their meshes need not be installed) and simulator-specific tags; and with each
+    rigid body's inertia on the link that carries the body (see ``lump_fixed_links``)."""
     from lxml import etree
     root = etree.fromstring(open(robot.urdf.file, "rb").read())
     for tag in ("visual", "collision"):
@@ -32,7 +33,55 @@ def stripped_urdf(robot: Robot):
             el.getparent().remove(el)
     for el in root.findall("gazebo") + root.findall("transmission") + root.findall("mujoco"):
         root.remove(el)
+    lump_fixed_links(robot, root)
     return root
+
+
+def lump_fixed_links(robot: Robot, root) -> list[str]:
+    """Move every fixed-joint link's inertial into the body it is fixed to (the same rigid bodies, exactly:
+    what MuJoCo's ``fusestatic`` would build, what hexgen's import and Pinocchio build). MuJoCo checks each
+    link's inertia before it fuses: the placeholder links of real URDFs (Go1's, B1's, ANYmal B's and HyQ's
+    1e-6 kg base with a singular inertia, ANYmal C's cameras that break the triangle inequality) would make it
+    refuse the whole robot, although the bodies they belong to are physical. Returns the links MuJoCo would
+    have refused, for the one line the plant prints."""
+    from ..description.urdf_legs import fixed_joint_bodies
+    from ..description.urdf_read import read_urdf
+    body_of, bodies = fixed_joint_bodies(read_urdf(robot.urdf.file))
+    refused = [link.get("name") for link in root.findall("link") if _refused_by_mujoco(link)]
+    for link in root.findall("link"):
+        name = link.get("name")
+        body = bodies.get(name)
+        if body_of.get(name, name) != name:
+            for el in link.findall("inertial"):
+                link.remove(el)
+        elif body is not None and body.merged:
+            for el in link.findall("inertial"):
+                link.remove(el)
+            if body.mass > 0:
+                link.append(_inertial_element(body))
+    return refused
+
+
+def _inertial_element(body):
+    from lxml import etree
+    el = etree.Element("inertial")
+    etree.SubElement(el, "origin", xyz=" ".join(repr(float(v)) for v in body.com), rpy="0 0 0")
+    etree.SubElement(el, "mass", value=repr(float(body.mass)))
+    i = body.inertia
+    etree.SubElement(el, "inertia", ixx=repr(float(i[0, 0])), iyy=repr(float(i[1, 1])), izz=repr(float(i[2, 2])),
+                     ixy=repr(float(i[0, 1])), ixz=repr(float(i[0, 2])), iyz=repr(float(i[1, 2])))
+    return el
+
+
+def _refused_by_mujoco(link) -> bool:
+    """A link whose own inertia MuJoCo's URDF compiler refuses: a mass with a principal moment <= 0, or
+    principal moments that break the triangle inequality."""
+    mass, inertia = link.find("inertial/mass"), link.find("inertial/inertia")
+    if mass is None or inertia is None or float(mass.get("value", 0)) <= 0:
+        return False
+    g = lambda k: float(inertia.get(k, 0))   # noqa: E731
+    eig = np.linalg.eigvalsh([[g("ixx"), g("ixy"), g("ixz")], [g("ixy"), g("iyy"), g("iyz")], [g("ixz"), g("iyz"), g("izz")]])
+    return bool(eig.min() <= 0 or eig.max() > eig.sum() - eig.max())
 
 
 def urdf_spec(robot: Robot, root, foot_radius: float | None = None):

@@ -138,13 +138,9 @@ class _Reader:
             self.fail(field, e.problem, e.fix)
 
 
-def load_robot(path: str | Path) -> Robot:
-    """Load and validate a robot description (TOML, or a URDF imported on the fly). Raises
-    DescriptionError on any problem."""
+def load_toml_robot(path: str | Path) -> Robot:
+    """Load and validate a TOML robot description. Raises DescriptionError on any problem."""
     path = Path(path)
-    if path.suffix.lower() == ".urdf":
-        from .urdf_import import import_urdf
-        return load_robot_text(import_urdf(path).text, path)
     return load_robot_text(read_text_file(path, "a TOML robot description"), path)
 
 

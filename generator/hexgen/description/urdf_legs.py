@@ -86,6 +86,14 @@ def find_legs(urdf: UrdfRobot, legs: tuple[str, ...] = (), freeze: dict[str, flo
     return LegLayout(bodies[urdf.root], chains, freeze)
 
 
+def fixed_joint_bodies(urdf: UrdfRobot) -> tuple[dict[str, str], dict[str, LumpedBody]]:
+    """The URDF's rigid bodies as its fixed joints make them, before any freezing: (the body each link is
+    fixed to, the lumped body of each). What MuJoCo's ``fusestatic`` builds, computed here so that MuJoCo can
+    be given the bodies instead of links it would refuse one by one (check/mujoco_urdf.py)."""
+    poses, body_of = _poses(urdf, {})
+    return body_of, _lump(urdf, poses, body_of)
+
+
 def _effective(j: UrdfJoint, freeze: dict[str, float]) -> tuple[bool, np.ndarray]:
     """(moves, origin): a frozen joint is a fixed one at its angle (rad) or position (m)."""
     if j.name in freeze:
@@ -185,13 +193,13 @@ def _poses(urdf: UrdfRobot, freeze):
 
 
 def _lump(urdf: UrdfRobot, poses, body_of) -> dict[str, LumpedBody]:
-    out = {}
-    for body in set(body_of.values()):
+    out, members = {}, {}
+    for link, owner in body_of.items():   # one pass: linear in the links, however many fixed ones hang on a body
+        members.setdefault(owner, []).append(link)
+    for body, links in members.items():
         frame_inv = np.linalg.inv(poses[body])
         parts, merged = [], []
-        for link, owner in body_of.items():
-            if owner != body:
-                continue
+        for link in links:
             if link != body:
                 merged.append(link)
             inertial = urdf.links[link].inertial
@@ -216,7 +224,9 @@ def _check_physical(urdf: UrdfRobot, body: LumpedBody):
     scale = max(float(np.abs(eig).max()), 1e-300)
     merged = f" (with {', '.join(body.merged)} merged in)" if body.merged else ""
     a, b, c = sorted(eig)
-    if a <= 1e-12 * scale:
+    if a > 0 and c > a + b + 1e-9 * scale:
+        pass   # positive moments that break the triangle inequality: said below, not "not positive definite"
+    elif a <= 1e-12 * scale:
         raise DescriptionError(urdf.path, f"link[{body.link}]/inertial/inertia", f"the rigid body{merged} has principal moments "
                                f"{a:.4g}, {b:.4g}, {c:.4g} kg*m^2: not positive definite", "give the link a physical inertia (every principal moment > 0)")
     if c > a + b + 1e-9 * scale:

@@ -40,7 +40,8 @@ class UrdfLink:
 @dataclass(frozen=True)
 class UrdfJoint:
     """A joint: ``origin`` is the child frame in the parent frame at q = 0 (4x4); ``axis`` a unit vector
-    in the joint (= child) frame. Limits in rad, ``effort`` in N*m, ``velocity`` in rad/s (None if absent)."""
+    in the joint (= child) frame. Limits in rad, ``effort`` in N*m, ``velocity`` in rad/s (None if absent);
+    ``damping`` (N*m*s/rad) and ``friction`` (N*m) from <dynamics>, 0 where absent."""
     name: str
     type: str
     parent: str
@@ -52,6 +53,8 @@ class UrdfJoint:
     effort: float | None
     velocity: float | None
     mimic: str | None
+    damping: float = 0.0
+    friction: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -63,12 +66,21 @@ class UrdfRobot:
     joints: tuple[UrdfJoint, ...]
     root: str
 
+    def __post_init__(self):
+        # indexes built once: a URDF with 10^5 fixed sensor links must not scan every joint for every link
+        parent_joint, children = {}, {}
+        for j in self.joints:
+            parent_joint.setdefault(j.child, j)
+            children.setdefault(j.parent, []).append(j)
+        object.__setattr__(self, "_joint_to", parent_joint)
+        object.__setattr__(self, "_children", children)
+
     def joint_to(self, link: str) -> UrdfJoint | None:
         """The joint whose child is ``link`` (None for the root)."""
-        return next((j for j in self.joints if j.child == link), None)
+        return self._joint_to.get(link)
 
     def children(self, link: str) -> list[UrdfJoint]:
-        return [j for j in self.joints if j.parent == link]
+        return list(self._children.get(link, ()))
 
 
 def read_urdf(path: str | Path) -> UrdfRobot:
@@ -99,9 +111,19 @@ def _parse(path: Path, raw: bytes):
     if root.tag != "robot":
         raise DescriptionError(path, "(xml)", f"the top element is <{root.tag}>, not <robot>", "pass a URDF file (<robot name=...> ... </robot>)")
     for tag in ("link", "joint"):
+        seen: dict[str, int] = {}
         for i, el in enumerate(root.findall(tag)):   # top level only: <transmission> has <joint>s too
-            if not el.get("name"):
+            name = el.get("name")
+            if not name:
                 raise DescriptionError(path, f"{tag}[{i}]", f"a <{tag}> has no name", f"give every <{tag}> a unique name attribute")
+            if any(ord(c) < 32 or ord(c) == 127 for c in name):   # would break the TOML (and every message) it is written into
+                raise DescriptionError(path, f"{tag}[{i}]", f"the name {name!r} has a control character (newline, tab, ...)",
+                                       "use names of printable characters only")
+            if name in seen:
+                raise DescriptionError(path, f"{tag}[{name}]", f"two <{tag}> elements are named {name!r} (the "
+                                       f"{_ordinal(seen[name] + 1)} and the {_ordinal(i + 1)} <{tag}>)",
+                                       f"give each <{tag}> a unique name")
+            seen[name] = i
     for el in root.findall("joint"):
         for child in ("parent", "child"):
             sub = el.find(child)
@@ -166,7 +188,16 @@ def _joint(path: Path, j, links: dict) -> UrdfJoint:
     if j.type == "revolute" and lower is not None and upper is not None and lower >= upper:
         raise DescriptionError(path, f"{field}/limit", f"lower {lower} is not below upper {upper}", "make lower < upper (rad)")
     mimic = j.mimic.joint if j.mimic is not None else None
-    return UrdfJoint(j.name, j.type, j.parent, j.child, origin, axis, lower, upper, value("effort"), value("velocity"), mimic)
+    dynamics = {}
+    for name in ("damping", "friction"):
+        raw = getattr(j.dynamics, name, None) if j.dynamics is not None else None
+        v = 0.0 if raw is None else _finite(path, f"{field}/dynamics/{name}", float(raw))
+        if v < 0:
+            raise DescriptionError(path, f"{field}/dynamics/{name}", f"negative {name} {v:g}",
+                                   f"write the joint's {name} as a value >= 0 ({'N*m*s/rad' if name == 'damping' else 'N*m'})")
+        dynamics[name] = v
+    return UrdfJoint(j.name, j.type, j.parent, j.child, origin, axis, lower, upper, value("effort"), value("velocity"), mimic,
+                     **dynamics)
 
 
 def _root(path: Path, links: dict, joints: tuple[UrdfJoint, ...]) -> str:
@@ -180,13 +211,15 @@ def _root(path: Path, links: dict, joints: tuple[UrdfJoint, ...]) -> str:
     if len(roots) != 1:
         raise DescriptionError(path, "(tree)", f"{len(roots)} root links ({', '.join(roots) or 'none: the joints form a loop'})",
                                "a URDF robot is one tree: connect every link to the base by a joint")
+    children: dict[str, list[str]] = {}
+    for j in joints:
+        children.setdefault(j.parent, []).append(j.child)
     reached, todo = {roots[0]}, [roots[0]]
     while todo:
-        link = todo.pop()
-        for j in joints:
-            if j.parent == link and j.child not in reached:
-                reached.add(j.child)
-                todo.append(j.child)
+        for child in children.get(todo.pop(), ()):
+            if child not in reached:
+                reached.add(child)
+                todo.append(child)
     if len(reached) != len(links):
         missing = sorted(set(links) - reached)
         raise DescriptionError(path, f"link[{missing[0]}]", "not connected to the root (a kinematic loop)", "hexgen needs a tree: remove the loop")
@@ -195,8 +228,14 @@ def _root(path: Path, links: dict, joints: tuple[UrdfJoint, ...]) -> str:
 
 def _finite(path: Path, field: str, value):
     if not np.all(np.isfinite(value)):
-        raise DescriptionError(path, field, f"not a finite number: {value!r}", "write finite numbers")
+        bad = sorted({repr(float(v)) for v in np.ravel(value) if not np.isfinite(v)})
+        raise DescriptionError(path, field, f"{' and '.join(bad)} where a finite number must stand",
+                               "write finite numbers (no nan or inf)")
     return value
+
+
+def _ordinal(k: int) -> str:
+    return f"{k}{'th' if 10 <= k % 100 <= 20 else {1: 'st', 2: 'nd', 3: 'rd'}.get(k % 10, 'th')}"
 
 
 def rotation_about(axis: np.ndarray, angle: float) -> np.ndarray:

@@ -35,7 +35,17 @@ def angle(a: float) -> str:
 
 
 def _q(text: str) -> str:
-    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    """A TOML basic string: backslash, quote and every control character escaped (a name can never end the
+    string or the line it is written on)."""
+    out = []
+    for c in text:
+        if c in '"\\':
+            out.append("\\" + c)
+        elif ord(c) < 32 or ord(c) == 127:
+            out.append(f"\\u{ord(c):04x}")
+        else:
+            out.append(c)
+    return '"' + "".join(out) + '"'
 
 
 def _xyz(v) -> str:
@@ -152,6 +162,9 @@ def _limits(j: UrdfJoint) -> list[str]:
         out.append(f'torque_max = "{num(PLACEHOLDER_EFFORT)} N*m"   # PLACEHOLDER: the URDF gives no effort limit; set yours')
     if j.velocity is not None and j.velocity > 0:
         out.append(f'velocity_max = "{num(j.velocity)} rad/s"   # URDF velocity')
+    if j.damping > 0 or j.friction > 0:   # MuJoCo applies them; the control step compensates them (hx_control.h)
+        out += [f'viscous_friction = "{num(j.damping)} N*m*s/rad"   # URDF dynamics damping',
+                f'coulomb_friction = "{num(j.friction)} N*m"   # URDF dynamics friction']
     out += ['motor_inertia = "0 kg*m^2"   # the URDF has no rotor inertia (armature): 0; set yours',
             f'stand = "{num(stand)} rad"   # {"URDF zero" if stand == 0 else "middle of the limits"}; choose a standing posture']
     return out
