@@ -152,3 +152,43 @@ def test_unbalanceable_wrench_falls_back_with_a_status(paper):
     assert out.status == 8 and out.fdp_status == 8
     assert np.all(np.isfinite(out.tau)) and np.all(np.abs(out.tau) <= np.tile([4.0, 8.0, 6.0], 6) + 1e-12)
     assert out.residual > 1.0
+
+
+def test_control_step_compensates_the_joint_friction_of_the_description(tmp_path):
+    """A description with joint friction (as `hexgen import` writes a URDF's <dynamics damping friction>): the
+    step's torques against the NumPy control law plus FV qd + FC sign(qd) (linear below 0.05 rad/s), joints
+    both above and below that speed, with and without feet on the ground."""
+    import re
+    from hexgen.build.model import build_model
+    from hexgen.check.control_reference import friction_compensation
+    from hexgen.description import load_robot
+    from conftest import PAPER
+    text = re.sub(r'^(motor_inertia = .*)$', r'\1\nviscous_friction = "0.03 N*m*s/rad"\ncoulomb_friction = "0.2 N*m"',
+                  PAPER.read_text(), flags=re.M)
+    (tmp_path / "friction.toml").write_text(text)
+    robot = load_robot(tmp_path / "friction.toml")
+    _, lib = build_model(robot, tmp_path / "lib")
+    rng = np.random.default_rng(11)
+    L, n = robot.num_legs, robot.leg_dof
+    compared = 0
+    for contact in ((), (0, 2, 4), (0, 1, 2, 3, 4, 5)):
+        for _ in range(6):
+            q, _ = _state(robot, rng)
+            qd = rng.choice([-1, 1], n * L) * rng.choice([0.01, 0.04, 0.3, 1.0], n * L)   # below and above 0.05 rad/s
+            x_d = np.concatenate([lib.leg_fk(j, q[n * j:n * j + n]) for j in range(L)]) + rng.uniform(-0.004, 0.004, 3 * L)
+            out = lib.control_step(q, qd, x_d, np.zeros(3 * L), np.zeros(3 * L), G, 400.0, 40.0, contact, 0.6,
+                                   platform_servo=False)
+            want = reference_step(robot, q, qd, x_d, np.zeros(3 * L), np.zeros(3 * L), 400.0, 40.0, list(contact), 0.6,
+                                  np.zeros(3), np.zeros(3), np.zeros(3), False)
+            if want is None:
+                continue
+            compared += bool(contact)
+            assert out.status in (0, 13), lib.status_string(out.status)
+            tau_max = np.array([float(jt.torque_max) for leg in robot.legs for jt in leg.model.joints])
+            np.testing.assert_allclose(out.tau, np.clip(want["tau"], -tau_max, tau_max), atol=1e-6)
+            friction = friction_compensation(robot, qd)
+            assert np.all(np.abs(friction) > 0) and np.abs(friction).max() <= 0.2 + 0.03 * 1.0 + 1e-12
+    assert compared >= 3   # with feet on the ground (the swing-only states always compare)
+    # a joint slower than the threshold gets a proportional Coulomb term, a faster one the full FC
+    np.testing.assert_allclose(friction_compensation(robot, np.full(n * L, 0.025)), np.full(n * L, 0.03 * 0.025 + 0.1))
+    np.testing.assert_allclose(friction_compensation(robot, np.full(n * L, -2.0)), np.full(n * L, -0.03 * 2 - 0.2))

@@ -39,11 +39,18 @@ def cmd_simulate(args, progress) -> int:
     say(f"writing log, summary{'' if args.no_plots else ' and plots'} to {out}")
     summary = write_run(result, out, make_plots=not args.no_plots)
     print(f"hexgen simulate: {robot.name}, {args.plant} plant, {scenario.terrain} terrain, seed {scenario.seed}")
-    print(format_summary(result.outcome, result.message, summary["metrics"],
-                         check_targets(summary["metrics"]) if args.plant == "mujoco" else []))
+    targets = check_targets(summary["metrics"]) if args.plant == "mujoco" else []
+    print(format_summary(result.outcome, result.message, summary["metrics"], targets))
     print(f"files in {out}: summary.json, log.npz, log.csv" + ("" if args.no_plots else ", *.png")
           + (", walk.gif" if result.frames else (f" (animation {result.info['animation']})" if args.animate else "")))
-    return 0 if result.outcome == "completed" else 5
+    if result.outcome != "completed":
+        return 5
+    missed = [row["target"] for row in targets if row["met"] is False]
+    if missed:   # a walk that completes but leans, lags or slips is not a success (exit 6, the log kept)
+        print(f"hexgen simulate: the walk completed but missed {len(missed)} of its targets: {'; '.join(missed)}",
+              file=sys.stderr)
+        return 6
+    return 0
 
 
 def _remove_what_this_run_made(out: Path, before: set | None) -> None:

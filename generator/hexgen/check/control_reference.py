@@ -13,6 +13,17 @@ from ..fdp.formulation import build_qp, solve_reference
 from .reference import RobotReference
 
 G = np.array([0.0, 0.0, -9.81])
+FRICTION_SPEED = 0.05   # rad/s: hx_control.h's HX_CTRL_FRICTION_SPEED
+
+
+def friction_compensation(robot, qd) -> np.ndarray:
+    """The joint friction hx_control.h compensates: FV qd + FC sign(qd), the sign made linear below
+    FRICTION_SPEED (N*m, leg-major); zero for a description without friction."""
+    joints = [jt for leg in robot.legs for jt in leg.model.joints]
+    fv = np.array([float(jt.viscous_friction or 0) for jt in joints])
+    fc = np.array([float(jt.coulomb_friction or 0) for jt in joints])
+    qd = np.asarray(qd, float)
+    return fv * qd + fc * qd / np.maximum(np.abs(qd), FRICTION_SPEED)
 
 
 def reference_step(robot, q, qd, x_d, xd_d, xdd_d, kp, kv, contact, mu, accel, domega, omega, servo, f_min=0.0, g=G,
@@ -46,6 +57,7 @@ def reference_step(robot, q, qd, x_d, xd_d, xdd_d, kp, kv, contact, mu, accel, d
         a, alpha = a + sol[:3], alpha + sol[3:]
     qdd = np.concatenate(qdd)
     tau0, W0 = ref.inverse_dynamics(q, qd, qdd, np.zeros(3 * L), g, omega, alpha, a)
+    tau0 = tau0 + friction_compensation(robot, qd)
     W = -W0
     tau_max = np.array([float(jt.torque_max) for leg in robot.legs for jt in leg.model.joints])
     qp = build_qp(contact, np.array(x), J, W, mu, tau_max, tau_offset=tau0, f_min=f_min)

@@ -133,6 +133,8 @@ def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: li
             "index": i, "name": leg.name, "model": leg.model.name, "model_index": model_index[leg.model.name],
             "R": [c_literal(x, real) for row in R for x in row], "p": [c_literal(x, real) for x in p],
             "torque_max": [c_literal(float(jt.torque_max), real) for jt in leg.model.joints],
+            "viscous_friction": [c_literal(float(jt.viscous_friction or 0), real) for jt in leg.model.joints],
+            "coulomb_friction": [c_literal(float(jt.coulomb_friction or 0), real) for jt in leg.model.joints],
             "mount_doc": f"gamma = {_angle_doc(m.gamma)}, b = {float(m.b):g} m, alpha = {_angle_doc(m.alpha)}, d = {float(m.d):.6g} m",
         })
     by_name = {k.c_name: k for k in kernels}
@@ -153,7 +155,7 @@ def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: li
         "versions": {"hexgen": __version__, "sympy": sympy.__version__, "casadi": casadi.__version__},
         "robot": {"name": robot.name, "source_name": source.name, "sha256": hashlib.sha256(source.read_bytes()).hexdigest(),
                   "num_legs": robot.num_legs, "leg_dof": robot.leg_dof, "legs": legs, "ik_branches": branches,
-                  "num_models": len(robot.leg_models)},
+                  "num_models": len(robot.leg_models), "friction": any(m.has_friction for m in robot.leg_models)},
         "ik_seeds": [[[c_literal(x, real) for x in seed] for seed in ik_seeds(leg)] for leg in robot.legs],
         "ik_reach": [c_literal(leg_reach(leg), real) for leg in robot.legs],
         "models": models,

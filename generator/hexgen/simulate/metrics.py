@@ -89,6 +89,7 @@ def compute_metrics(log: dict, info: dict, settle: float = SETTLE) -> dict:
                                "p99": float(np.percentile(log["step_ns"], 99) / 1e3),
                                "note": "wall time of the ctypes call into hx_control_step from Python (includes the "
                                        "ctypes overhead); the C step alone: benchmarks/control_bench"},
+        "fdp_fallback_share": float(np.mean(log["fdp_status"] != 0)),
         "real_time_factor": float(info["simulated_seconds"] / max(info["wall_seconds"], 1e-9)),
     }
     # over feet the plan loads with at least MIN_LOAD: a foot fixed at zero (unloaded, or starting to load) sits
@@ -143,8 +144,15 @@ TARGETS = {   # issues #4 and #14, for the MuJoCo plant: metric -> (what, limit,
     "vertical_force_error_rel_rms": ("planned and measured vertical contact forces within 10 % RMS", 0.10, "max"),
     "stability_margin_slack_m": ("planned CoG and ZMP never closer to the support polygon's edge than "
                                  "gait.stability_margin", 0.0, "min"),
-    "real_time_factor": ("the MuJoCo loop runs at least as fast as real time", 1.0, "min"),
+    # a walk that completes but leans, falls back on the force distribution's penalty or lags behind its plan
+    # is not a success either (issue 29: Go1 before its joint friction was imported: 10.7 % fallback, 6.7 deg, 40 mm)
+    # (measured: 0.03-0.5 % on the long crawls, 2-3 % on HyQ's and Laikago's 9 s crawls, at their load windows)
+    "fdp_fallback_share": ("the force distribution finds the constrained optimum (its fallback in at most 5 % of "
+                           "the periods)", 0.05, "max"),
+    "body_tilt_max_deg": ("the body stays level within 2 deg", 2.0, "max"),
+    "final_position_error_m": ("the body ends within 3 cm of its planned position", 0.03, "max"),
 }
+# The loop's speed (real_time_factor) is reported, never a target: it measures the machine, not the walk.
 
 
 def _get(m: dict, dotted: str):

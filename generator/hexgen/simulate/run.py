@@ -21,7 +21,8 @@ from ..control.stability import convex_hull, loaded_legs, margin
 from ..description import DescriptionError
 from .plants import ModelPlant, make_mujoco_plant
 from .rolling import RollingFeet
-from .setup import build_library, check_reachable, check_stability, make_plan, mismatched, stand_pose
+from .setup import (PlanError, build_library, check_reachable, check_stability, make_plan, mismatched, stand_pose,
+                    static_gait_refusal)
 from .terrain import Terrain
 
 FATAL = {1: "null pointer", 3: "non-finite input", 6: "non-finite output", 9: "bad parameter"}
@@ -62,6 +63,9 @@ def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quie
     if plant == "model" and scenario.yaw != 0:
         raise DescriptionError(scenario.source, "path.yaw", "the model plant imposes a body that does not turn",
                                'simulate the turn with --plant mujoco, or set path.yaw = "0 deg"')
+    refusal = static_gait_refusal(robot, scenario)
+    if refusal:
+        raise PlanError(refusal)
     lib = controller_lib or build_library(robot, folder / "controller", say)
     terrain = Terrain(scenario.terrain, scenario.terrain_amplitude, scenario.terrain_wavelength, scenario.seed,
                       centre=tuple(0.5 * (np.array(scenario.start) + np.array(scenario.end))),

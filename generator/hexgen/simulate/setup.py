@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import fnmatch
+import math
 from fractions import Fraction
 from pathlib import Path
 
@@ -26,6 +27,25 @@ from .terrain import Terrain
 
 class PlanError(ValueError):
     """A plan the robot cannot follow: names when, which leg and why, and what to change."""
+
+
+def static_gait_refusal(robot: Robot, scenario) -> str | None:
+    """Why no static gait of hexgen's can move this robot, from the description alone (so that it is said before
+    anything is built), or None. A biped cannot keep three feet down; a leg whose joint axes are all parallel
+    (hip and knee, Solo8's and the example quadruped's) moves its foot in one plane, so it cannot carry the body
+    sideways over the support triangle: the sway every gait but the hexapod's tripod plans."""
+    if robot.num_legs < 3:
+        return (f"{robot.name} has {robot.num_legs} legs: a static gait keeps three feet on the ground while others "
+                "swing, so it needs at least four (hexgen has no balancing, dynamic gait yet); nothing in the "
+                "scenario can change that")
+    planar = [leg.name for leg in robot.legs
+              if all(abs(math.sin(jt.alpha.radians)) < 1e-9 for jt in leg.model.joints[1:])]
+    if planar and scenario.gait != "tripod":
+        return (f"the legs {', '.join(planar)} of {robot.name} have parallel joint axes only ({robot.leg_dof} joints: "
+                f"hip and knee), so each moves its foot in one plane and cannot carry the body sideways over the "
+                f"support triangle, the sway a {scenario.gait} gait plans; no step height, path or body height changes "
+                "that: static gaits cannot move this robot (hexgen has no dynamic gait yet)")
+    return None
 
 
 def build_library(robot: Robot, folder: Path, say) -> HexgenLibrary:
@@ -166,7 +186,9 @@ def joint_limits(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
 _FIX = {"unreachable": "shorten the path, lower gait.step_height or change body.height",
         "joint limit": "shorten the steps (more gait.cycles), or change body.height",
         "singular": "keep the legs off their stretched posture: lower body.height or shorten the steps",
-        "unsupported": "give the legs a structure with an analytic IK (see docs/description.md)"}
+        "unsupported": "give the legs a structure with an analytic IK (see docs/description.md)",
+        "not found by the iterative IK (within reach)": "move the target nearer the stand posture (body.height, "
+                                                         "gait.step_height) or give the legs an analytic IK"}
 
 
 def check_reachable(robot: Robot, plan: Plan, lib: HexgenLibrary, every: float = 0.02) -> None:
