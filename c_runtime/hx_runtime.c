@@ -23,6 +23,7 @@ const char *hx_status_string(int status) {
     case 12: return "iteration bound reached";
     case 13: return "a torque was clamped to its limit";
     case 14: return "the solution broke a promised constraint beyond the stated tolerance";
+    case HX_ERR_NOT_CONVERGED: return "inverse kinematics did not converge (the point is within the leg's reach bound)";
     default: return "unknown status";
   }
 }

@@ -72,6 +72,8 @@ typedef double hx_real;
 #define HX_ERR_SINGULAR 5         /* a matrix that must be inverted is singular */
 #define HX_ERR_NONFINITE_OUTPUT 6 /* the result overflowed (inputs finite but extreme) */
 #define HX_ERR_UNSUPPORTED 7      /* the function does not exist for this leg structure */
+#define HX_ERR_NOT_CONVERGED 15   /* inverse kinematics of a leg without a closed form: no start converged, though the
+                                   * point is within the leg's reach bound (it may be reachable; q zeroed) */
 
 /* A short English description of a return code (static storage, never NULL). */
 const char *hx_status_string(int status);

@@ -7,6 +7,7 @@ import pytest
 
 HX_OK, HX_ERR_NULL, HX_ERR_LEG_INDEX, HX_ERR_NONFINITE_INPUT = 0, 1, 2, 3
 HX_ERR_UNREACHABLE, HX_ERR_SINGULAR, HX_ERR_NONFINITE_OUTPUT, HX_ERR_UNSUPPORTED = 4, 5, 6, 7
+HX_ERR_NOT_CONVERGED = 15
 
 LEG_FUNCTIONS = ["hx_leg_fk", "hx_leg_jacobian", "hx_leg_jdot_qd", "hx_leg_mass_matrix", "hx_leg_kinetic_energy",
                  "hx_leg_bias", "hx_leg_inverse_dynamics", "hx_leg_forward_dynamics", "hx_leg_model"]
@@ -112,6 +113,27 @@ def test_numerical_ik_for_legs_without_a_closed_form(quadruped):
         status, (q,) = lib.call("hx_leg_ik", leg, np.array([3.0, 0.0, -3.0]))
         assert status == HX_ERR_UNREACHABLE and not q.any()
     assert worst < 1e-12
+
+
+def test_iterative_ik_never_calls_a_reachable_point_unreachable(quadruped):
+    """Issue 29: the iterative IK said "unreachable" (whose documented meaning is: out of the leg's reach) for
+    points that are FK images, so certainly reachable. Over the whole circle of every joint (the IK does not
+    check limits), a point is solved or, where no start converges, HX_ERR_NOT_CONVERGED; never UNREACHABLE."""
+    robot, _, lib = quadruped
+    rng = np.random.default_rng(29)
+    counts = {HX_OK: 0, HX_ERR_NOT_CONVERGED: 0}
+    for leg in range(lib.num_legs):
+        for _ in range(300):
+            p = lib.leg_fk(leg, rng.uniform(-np.pi, np.pi, robot.leg_dof))
+            status, (q,) = lib.call("hx_leg_ik", leg, p)
+            assert status in counts, (leg, p, status)
+            counts[status] += 1
+            if status == HX_OK:
+                assert np.max(np.abs(lib.leg_fk(leg, q) - p)) < 1e-12
+            else:
+                assert not q.any()
+    assert counts[HX_OK] >= 0.99 * sum(counts.values()), counts
+    assert "did not converge" in lib.status_string(HX_ERR_NOT_CONVERGED)
 
 
 def test_status_strings(paper):

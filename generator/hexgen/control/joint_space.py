@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 SINGULAR_CONDITION = 1e4
-_STATUS = {4: "unreachable", 7: "unsupported"}
+_STATUS = {4: "unreachable", 7: "unsupported", 15: "not found by the iterative IK (within reach)"}
 
 
 @dataclass(frozen=True)
