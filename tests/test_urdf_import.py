@@ -238,6 +238,15 @@ def _urdf(**change) -> str:
     return _GOOD.format(legs="\n  ".join(legs))
 
 
+def _near_parallel(tilt: float) -> str:
+    """Every leg's second axis parallel to its first (x) but for a tilt (rad) about y, 0.1 m below it."""
+    text = _urdf()
+    for i in range(4):
+        text = text.replace(f'<child link="L{i}_2"/><origin xyz="0.1 0 0"/><axis xyz="0 1 0"/>',
+                            f'<child link="L{i}_2"/><origin xyz="0 0 -0.1" rpy="0 {tilt!r} 0"/><axis xyz="1 0 0"/>')
+    return text
+
+
 def test_a_made_up_urdf_with_meshes_imports(tmp_path):
     """package:// meshes that exist nowhere: never read, never a failure; axes like 0 0 -1 work."""
     urdf = tmp_path / "r.urdf"
@@ -275,6 +284,22 @@ def test_a_made_up_urdf_with_meshes_imports(tmp_path):
     (_urdf(mass=1e12), "link[L0_1]/inertial/mass", "outside the supported range"),
     (_urdf(x="1e5"), "joint[L0_a]/origin", "outside the supported range"),
     (_urdf(ixx=1e10), "link[L0_1]/inertial/inertia", "triangle inequality"),
+    # advice that works: a floating root joint or a moving trunk joint above the branch is frozen (--legs cannot)
+    (_urdf().replace('<link name="base">', '<link name="world"/><joint name="root_joint" type="floating"><parent link='
+                     '"world"/><child link="base"/></joint><link name="base">'), "link[base]", "fix: --freeze root_joint:"),
+    (_urdf().replace('<link name="base">', '<link name="pelvis"/><joint name="waist" type="revolute"><parent link="pelvis"/>'
+                     '<child link="base"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="5" velocity="3"/></joint>'
+                     '<link name="base">'), "link[base]", "fix: --freeze waist:"),
+    (_urdf().replace('<robot name="r">', '<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro"><xacro:property '
+                     'name="hip_x" value="0.2"/>'), "(xml)", "this is a xacro file"),
+    (_urdf().replace('xyz="0.2 0.1 0"', 'xyz="${hip_x} 0.1 0"'), "(xml)", "this is a xacro file"),
+    (_urdf().replace('<robot name="r">', '<!DOCTYPE robot [<!ENTITY foot SYSTEM "file:///etc/hostname">]><robot name="r">'),
+     "(xml)", "declares XML entities"),
+    (_urdf().split('<joint name="L1_a"')[0] + "</robot>", "joint[L0_a]", "not a legged robot"),   # an arm (UR5 did import)
+    # nearly parallel axes (a knee's rpy rounded): refused naming the joint, not the unwritten TOML's 54 km CoM;
+    # 1e-10 rad was taken as parallel and gave a model 2e-9 off Pinocchio that failed its own energy check
+    (_near_parallel(1e-5), "joint[L0_b]/origin", "1e-05 rad from parallel"),
+    (_near_parallel(1e-10), "joint[L0_b]/origin", "1e-10 rad from parallel"),
 ])
 def test_bad_urdf_gets_one_line_error_and_no_output(tmp_path, capsys, text, element, words):
     urdf = tmp_path / "bad.urdf"
@@ -288,3 +313,21 @@ def test_bad_urdf_gets_one_line_error_and_no_output(tmp_path, capsys, text, elem
     assert not out.exists() and list(tmp_path.iterdir()) == [urdf]
     with pytest.raises(DescriptionError):
         import_urdf(urdf)
+
+
+def test_silent_foot_choices_are_said(tmp_path):
+    """Two spheres on a foot link (the farther from the leg's last joint is the toe) and several equally deep
+    candidate foot links (the first in the file): the choice is said in the import summary and the description."""
+    two = _urdf().replace('<collision><origin xyz="0.2 0 0"/>', '<collision><origin xyz="0.05 0 0"/><geometry><sphere '
+                          'radius="0.03"/></geometry></collision><collision><origin xyz="0.2 0 0"/>', 1)
+    (tmp_path / "two.urdf").write_text(two)
+    result = import_urdf(tmp_path / "two.urdf")
+    line = next(s for s in result.summary if s.strip().startswith("L0:"))
+    assert "farthest" in line and "of its 2 spheres" in line, line
+    assert float(result.robot.urdf.leg("L0").foot_offset[0]) == 0.2
+    ties = _urdf().replace("</robot>", '<link name="L0_toe_a"/><joint name="ta" type="fixed"><parent link="L0_2"/>'
+                           '<child link="L0_toe_a"/><origin xyz="0.2 0 0"/></joint><link name="L0_toe_b"/><joint name="tb" type="fixed">'
+                           '<parent link="L0_2"/><child link="L0_toe_b"/><origin xyz="0.2 0.01 0"/></joint></robot>')
+    (tmp_path / "ties.urdf").write_text(ties)
+    line = next(s for s in import_urdf(tmp_path / "ties.urdf").summary if s.strip().startswith("L0:"))
+    assert "the first in the file of 2 equally deep links" in line, line

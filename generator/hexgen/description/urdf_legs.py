@@ -78,6 +78,10 @@ def find_legs(urdf: UrdfRobot, legs: tuple[str, ...] = (), freeze: dict[str, flo
     if not limbs:
         raise DescriptionError(urdf.path, "(tree)", f"the root link {urdf.root!r} has no moving (revolute or continuous) joint below it",
                                "a legged robot needs legs: check the joint types")
+    if len(limbs) < 2:
+        raise DescriptionError(urdf.path, f"joint[{limbs[0][0].name}]", f"one limb ({len(limbs[0])} joints from the root "
+                               f"link {urdf.root!r}) and no other: an arm or a single leg, not a legged robot",
+                               "import a robot with two or more legs (a fixed-base arm is not one)")
     _check_limbs(urdf, limbs)
     names = _leg_names(urdf, limbs)
     poses, body_of = _poses(urdf, freeze)
@@ -123,9 +127,16 @@ def _limbs(urdf: UrdfRobot, freeze) -> list[list[UrdfJoint]]:
             if not below:
                 break
             if len(below) > 1:
+                above = " ".join(f"--freeze {j.name}" for j in limb)
+                floating = [j.name for j in limb if j.type == "floating"]
+                fix = (f"{above}: a {'floating' if floating else 'moving'} joint above the branch (hexgen's platform "
+                       "floats by itself), frozen, makes the limbs below start at the platform"
+                       + ("" if floating else f"; or, if the branch is inside one leg, freeze the extra branch "
+                          f"(--freeze {below[-1].name}=ANGLE)") + " (--legs picks among limbs that start at the "
+                       "platform, so it cannot drop this one)")
                 raise DescriptionError(urdf.path, f"link[{link}]", f"the limb starting at joint {first.name!r} branches here into "
                                        f"{len(below)} moving joints ({', '.join(j.name for j in below)}): a leg must be one serial chain",
-                                       f"freeze the extra branch (--freeze {below[-1].name}=ANGLE) or name the legs (--legs ...)")
+                                       fix)
             limb.append(below[0])
             link = below[0].child
         limbs.append(limb)
@@ -257,15 +268,20 @@ def _foot(urdf: UrdfRobot, leg: str, last: str, poses, body_of, foot_offset):
     members = [link for link, owner in body_of.items() if owner == last]
     depth = {link: _depth(urdf, link, last) for link in members}
     named = [link for link in members if any(w in link.lower() for w in _FOOT_WORDS)]
-    foot_link = max(named or members, key=lambda link: (depth[link], bool(urdf.links[link].spheres)))
+    rank = lambda link: (depth[link], bool(urdf.links[link].spheres))   # noqa: E731
+    foot_link = max(named or members, key=rank)   # the first in the file among equals
+    ties = [link for link in (named or members) if rank(link) == rank(foot_link)]
+    tie = f"; the first in the file of {len(ties)} equally deep links ({_some(ties)}): --foot-offset or edit" \
+        if len(ties) > 1 else ""
     if foot_offset is not None:
         return foot_link, np.asarray(foot_offset, float), f"--foot-offset in {foot_link}'s frame"
     spheres = urdf.links[foot_link].spheres
     if spheres:
         # several spheres: the one farthest from the last joint (the toe, not a knee bumper)
         far = max(spheres, key=lambda s: np.linalg.norm((np.linalg.inv(poses[last]) @ poses[foot_link] @ np.append(s[0], 1))[:3]))
-        return foot_link, far[0].copy(), f"centre of {foot_link}'s collision sphere (radius {far[1]:g} m)"
-    return foot_link, np.zeros(3), f"origin of {foot_link}'s frame (no collision sphere)"
+        several = f", the farthest from joint {last}'s link of its {len(spheres)} spheres" if len(spheres) > 1 else ""
+        return foot_link, far[0].copy(), f"centre of {foot_link}'s collision sphere (radius {far[1]:g} m{several}){tie}"
+    return foot_link, np.zeros(3), f"origin of {foot_link}'s frame (no collision sphere){tie}"
 
 
 def _depth(urdf: UrdfRobot, link: str, top: str) -> int:

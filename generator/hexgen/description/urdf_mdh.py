@@ -20,7 +20,19 @@ import numpy as np
 
 from .urdf_legs import LegChain, LegLayout
 
-_LINE = 1e-9      # axes closer than this to parallel (sin of the angle) are parallel
+# Axes closer than this to parallel (sin of the angle) are parallel: the geometry then moves by at most
+# _LINE * reach, far inside verify's 1e-9 (1e-9 here left 2e-9 errors and a model that failed its own checks).
+_LINE = 1e-11
+# Axes tilted more than _LINE but with their common normal farther than this many leg sizes away cannot be
+# written as MDH rows with numbers a double keeps exact (a knee's rpy rounded to 4 decimals: 54 km away).
+FAR_NORMAL = 100.0
+
+
+class NearParallelAxes(ValueError):
+    """Joint ``second``'s axis is ``angle`` rad from parallel to joint ``first``'s, not parallel and not far from it."""
+    def __init__(self, first: str, second: str, angle: float, distance: float):
+        self.first, self.second, self.angle, self.distance = first, second, angle, distance
+        super().__init__(f"{second} is {angle:.3g} rad from parallel to {first}")
 _LENGTH = 1e-12   # m: shorter distances are zero
 # rad: URDFs write pi/2 rounded (1.57079632679 is 4.9e-12 short; ANYmal C's and HyQ's are): closer than
 # this to a multiple of 90 deg is that multiple, so the leg's structure (and its closed-form IK) is seen.
@@ -68,7 +80,7 @@ def _leg(chain: LegChain, to_body: np.ndarray) -> LegMdh:
     frames_urdf = [to_body @ f for f in chain.frames]
     axes = [(f[:3, 3], f[:3, :3] @ j.axis) for f, j in zip(frames_urdf, chain.joints)]
     foot = (to_body @ np.append(chain.foot, 1.0))[:3]
-    frames = _mdh_frames(axes, foot)
+    frames = _mdh_frames(axes, foot, [j.name for j in chain.joints])
     rows, prev = [], np.eye(4)
     for k, frame in enumerate(frames):
         rows.append(decompose(np.linalg.inv(prev) @ frame, along_z="b" if k == 0 else "r", nonnegative_d=k == 0))
@@ -80,8 +92,9 @@ def _leg(chain: LegChain, to_body: np.ndarray) -> LegMdh:
     return LegMdh(chain.name, tuple(rows), links, contact)
 
 
-def _mdh_frames(axes, foot) -> list[np.ndarray]:
+def _mdh_frames(axes, foot, names) -> list[np.ndarray]:
     frames = []
+    size = max([float(np.linalg.norm(p - foot)) for p, _ in axes] + [1e-3])   # m: the leg's scale
     # where the body z axis' common normal meets axis 1 (or the body origin's projection if parallel)
     incoming = _closest_on_first(axes[0], (np.zeros(3), np.array([0.0, 0.0, 1.0])))
     prev_x = np.array([1.0, 0.0, 0.0])
@@ -94,6 +107,9 @@ def _mdh_frames(axes, foot) -> list[np.ndarray]:
             if np.linalg.norm(normal) > _LINE:
                 origin = _closest_on_first((point, z), (p2, z2))
                 target = _closest_on_first((p2, z2), (point, z))
+                far = float(max(np.linalg.norm(origin - point), np.linalg.norm(target - p2)))
+                if far > FAR_NORMAL * size:
+                    raise NearParallelAxes(names[k], names[k + 1], math.asin(min(1.0, float(np.linalg.norm(normal)))), far)
                 gap = target - origin
                 x = gap / np.linalg.norm(gap) if np.linalg.norm(gap) > _LENGTH else normal / np.linalg.norm(normal)
                 incoming = target

@@ -104,10 +104,20 @@ def _parse(path: Path, raw: bytes):
         raise DescriptionError(path, "(file)", "reading URDF needs the Python package yourdfpy",
                                "pip install 'hexgen[urdf]' (or: pip install yourdfpy)") from None
     from lxml import etree
+    if b"<!ENTITY" in raw:   # an external entity can change the robot silently (a foot sphere dropped): never expanded
+        raise DescriptionError(path, "(xml)", "the file declares XML entities (<!ENTITY ...>)",
+                               "expand them into a plain URDF first (e.g. xmllint --noent FILE > robot.urdf)")
     try:
         root = etree.fromstring(raw, parser=etree.XMLParser(remove_comments=True, resolve_entities=False))
     except etree.XMLSyntaxError as e:
         raise DescriptionError(path, "(xml)", f"not well-formed XML: {e}", "fix the XML at the line given") from None
+    macro = next((el for el in root.iter() if isinstance(el.tag, str) and el.tag.startswith("{http://www.ros.org/wiki/xacro}")), None)
+    expression = next((v for tag in ("link", "joint") for el in root.findall(tag) for sub in el.iter()
+                       for v in sub.attrib.values() if "${" in v or "$(" in v), None)
+    if macro is not None or expression is not None:   # comments (removed above) and plugin text may keep such words
+        found = f"<xacro:{etree.QName(macro).localname}>" if macro is not None else repr(expression)
+        raise DescriptionError(path, "(xml)", f"this is a xacro file ({found}), not a URDF",
+                               f"expand it first: xacro {path.name} > robot.urdf, then import robot.urdf")
     if root.tag != "robot":
         raise DescriptionError(path, "(xml)", f"the top element is <{root.tag}>, not <robot>", "pass a URDF file (<robot name=...> ... </robot>)")
     for tag in ("link", "joint"):
