@@ -266,6 +266,10 @@ def test_identification_of_an_imported_robot_on_a_bench_built_from_its_urdf(a1, 
     out = tmp_path / "identified.toml"
     assert main(["identify", str(prior_path), str(tmp_path / "bench.npz"), "-o", str(out), "-q"]) == 0
     identified = load_robot(out)
+    # the `hexgen verify` the command suggests passes: the URDF's kinematics against Pinocchio, the identified
+    # dynamics against the NumPy reference (issue 29: 7 rows failed against the nominal URDF's inertias)
+    assert identified.urdf is not None and identified.urdf.inertials == "identified"
+    assert main(["verify", str(out), "--samples", "5", "-q"]) == 0
     rng = np.random.default_rng(1)
     for j in range(truth.num_legs):
         base = base_parameters(truth.legs[j].model)

@@ -18,6 +18,7 @@ REFERENCE = "Pinocchio (original URDF)"
 MUJOCO = "MuJoCo (original URDF)"
 LEG_CHECKS = ("fk", "jacobian", "jdot_qd", "mass_matrix", "kinetic_energy", "bias", "inverse_dynamics", "forward_dynamics")
 ROWS = LEG_CHECKS + ("ik", "platform_inertia", "robot_inverse_dynamics")
+KINEMATIC_ROWS = ("fk", "jacobian", "jdot_qd", "ik")
 
 
 def skipped_rows(why: str) -> list[CheckResult]:
@@ -37,10 +38,12 @@ def against_mujoco(robot: Robot, lib, samples: int, seed: int) -> list[CheckResu
         return skip(problem)
     if robot.urdf.frozen:
         return skip("frozen joints: MuJoCo's root body would not include the frozen limbs (Pinocchio's rows do)")
+    if robot.urdf.inertials == "identified":
+        return skip("the legs' inertial parameters were identified (urdf.inertials): not the URDF's any more")
     from .mujoco_urdf import MujocoUrdf
     try:
         ref = MujocoUrdf(robot)
-    except ValueError as e:   # MuJoCo checks each link's inertia before merging (ANYmal C's camera, HyQ)
+    except ValueError as e:   # zero-mass links with an inertia, which MuJoCo ignores
         return skip(f"MuJoCo cannot take this URDF as it is: {str(e).splitlines()[0][:150]}")
     st = State(robot, seed)
     acc = Accumulator("robot_inverse_dynamics", MUJOCO, ROUND_OFF)
@@ -91,6 +94,11 @@ def against_pinocchio(robot: Robot, lib, samples: int, seed: int, bias_floor: fl
     body = robot.body
     acc["platform_inertia"].add([float(body.mass)] + [float(v) for row in body.inertia for v in row],
                                 [ref.body_mass] + list(ref.body_inertia.ravel()))
+    if robot.urdf.inertials == "identified":   # the URDF's masses are not the description's any more
+        why = ("the legs' inertial parameters were identified (urdf.inertials): the dynamics are the NumPy "
+               "reference's rows on the written parameters; the URDF's kinematics are compared here")
+        return [a.r if name in KINEMATIC_ROWS + ("platform_inertia",) else
+                CheckResult(name, REFERENCE, 0, 0.0, 0.0, ROUND_OFF, skipped=why) for name, a in acc.items()]
     return [a.r for a in acc.values()]
 
 

@@ -144,13 +144,15 @@ class UrdfLeg:
 class UrdfSource:
     """The URDF a description was imported from: ``file`` (resolved path), its sha256 at import,
     the root link, the body origin (platform CoG) in the root link's frame (m), frozen joints (rad)
-    and each leg's mapping (by leg name)."""
+    and each leg's mapping (by leg name). ``inertials``: "urdf" (the URDF's, as imported) or "identified"
+    (the legs' inertial parameters were identified since: only the kinematics still are the URDF's)."""
     file: str
     sha256: str
     base_link: str
     body_origin: Vector3
     frozen: tuple[tuple[str, float], ...]
     legs: tuple[tuple[str, UrdfLeg], ...]
+    inertials: str = "urdf"
 
     def leg(self, name: str) -> UrdfLeg:
         return dict(self.legs)[name]

@@ -10,10 +10,16 @@ from pathlib import Path
 
 from .model import Leg, UrdfLeg, UrdfSource
 
+INERTIALS = ("urdf", "identified")   # whose inertial parameters the legs have (verify compares accordingly)
+
 
 def read_urdf_table(rd, value, legs: list[Leg]) -> UrdfSource:
     """``rd`` is the loader's field reader (it names the file and field in every error)."""
-    t = rd.table(value, "urdf", ("file", "sha256", "base_link", "body_origin", "legs"), ("frozen",))
+    t = rd.table(value, "urdf", ("file", "sha256", "base_link", "body_origin", "legs"), ("frozen", "inertials"))
+    inertials = t.get("inertials", "urdf")
+    if inertials not in INERTIALS:
+        rd.fail("urdf.inertials", f"{inertials!r} is not one of {', '.join(INERTIALS)}",
+                'write inertials = "identified" when the legs\' inertial parameters are no longer the URDF\'s')
     for key in ("file", "sha256", "base_link"):
         if not isinstance(t[key], str) or not t[key]:
             rd.fail(f"urdf.{key}", f"expected a non-empty string, got {t[key]!r}", "re-run hexgen import, or write it in quotes")
@@ -45,4 +51,4 @@ def read_urdf_table(rd, value, legs: list[Leg]) -> UrdfSource:
     missing = [leg.name for leg in legs if leg.name not in legs_t]
     if missing:
         rd.fail(f"urdf.legs.{missing[0]}", "missing", "every leg needs its URDF joint names: re-run hexgen import")
-    return UrdfSource(str(file.resolve()), t["sha256"], t["base_link"], origin, frozen_values, tuple(mapped))
+    return UrdfSource(str(file.resolve()), t["sha256"], t["base_link"], origin, frozen_values, tuple(mapped), inertials)

@@ -84,6 +84,8 @@ def updated_text(text: str, identified: dict[str, list[dict]], comment: list[str
                 "com": '{ unit = "m", xyz = [' + ", ".join(num(c) for c in v["com"]) + "] }",
                 "inertia": '{ unit = "kg*m^2", matrix = [' + ", ".join(
                     "[" + ", ".join(num(I[r, c]) for c in range(3)) + "]" for r in range(3)) + "] }"})
+        elif name == "urdf" and identified:   # the legs' inertials are no longer the URDF's (hexgen verify reads it)
+            out += _replace_keys(lines, i + 1, nxt, {"inertials": '"identified"'})
         else:
             out += lines[i + 1:nxt]
     return "\n".join(["# " + c if c else "#" for c in comment] + [""] + out).rstrip() + "\n"
