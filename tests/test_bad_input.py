@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import os
 import tempfile
-import time
 from pathlib import Path
 
 import pytest
@@ -71,11 +70,19 @@ def test_description_values_out_of_class(tmp_path, capsys, old, new, field):
     assert code == 2 and field in err and "fix:" in err, err
 
 
-def test_huge_exponents_are_refused_at_once(tmp_path, capsys):
+def test_huge_exponents_are_refused_at_once(tmp_path, capsys, monkeypatch):
+    """Refused from the text, before any exact arithmetic (Fraction of 1e-100000000 would take minutes): no
+    time is asserted, the number is never turned into a Fraction."""
+    import hexgen.description.units as units
+    real = units.Fraction
+
+    def guarded(*args):
+        assert not any(isinstance(a, str) and "100000000" in a for a in args), "parsed the huge exponent exactly"
+        return real(*args)
+    monkeypatch.setattr(units, "Fraction", guarded)
     path = mutate(tmp_path, 'mass = "3.9 kg"', 'mass = "1e-100000000 kg"')
-    t0 = time.perf_counter()
     code, _, err = run(capsys, "info", path)
-    assert code == 2 and "body.mass" in err and time.perf_counter() - t0 < 2
+    assert code == 2 and "body.mass" in err
 
 
 @pytest.mark.parametrize("old, new, field", [
@@ -136,13 +143,15 @@ def test_simulate_flags_are_range_checked(capsys, flag, value):
 @pytest.mark.parametrize("old, new, field", [
     ('duration = "15 s"', 'duration = "1e6 s"', "gait.duration"),
     ('wavelength = "0.3 m"', 'wavelength = "0.3 mm"', "terrain.wavelength"),
+    # accepted before, then the run stopped with exit 5 (issue 29)
+    ('max_tilt = "30 deg"', 'max_tilt = "-1 deg"', "simulation.max_tilt"),
+    ('initial_joint_error = "2 deg"', 'initial_joint_error = "1000 deg"', "simulation.initial_joint_error"),
 ])
 def test_scenario_sizes_are_bounded(tmp_path, capsys, old, new, field):
     path = mutate(tmp_path, old, new, source=SCENARIO, name="scenario.toml")
-    t0 = time.perf_counter()
     code, _, err = run(capsys, "simulate", "--scenario", path, "-q", "-o", tmp_path / "out")
-    assert code == 2 and field in err and time.perf_counter() - t0 < 10
-    assert not (tmp_path / "out").exists()
+    assert code == 2 and field in err
+    assert not (tmp_path / "out").exists()   # refused before the controller was built (no time asserted)
 
 
 def test_scenario_with_start_equal_to_end(tmp_path, capsys):

@@ -169,6 +169,12 @@ def check_scenario(sc: Scenario) -> None:
              f"give a duration between a few seconds and {MAX_DURATION:g} s (--duration on the command line too)")
     if isinstance(sc.seed, bool) or not isinstance(sc.seed, int) or not 0 <= sc.seed <= 2**31 - 1:
         fail("terrain.seed", f"{sc.seed!r} is outside [0, 2^31 - 1]", "use a whole number from 0 to 2147483647 (--seed too)")
+    if not 0 < sc.max_tilt <= math.pi / 2:
+        fail("simulation.max_tilt", f"{math.degrees(sc.max_tilt):g} deg is outside (0, 90] deg",
+             'give the tilt beyond which the body counts as fallen, e.g. "30 deg"')
+    if not 0 <= sc.initial_joint_error <= math.radians(10):
+        fail("simulation.initial_joint_error", f"{math.degrees(sc.initial_joint_error):g} deg is outside [0, 10] deg",
+             'give the largest initial joint error of the model plant, e.g. "2 deg"')
     if sc.duration / sc.timestep > MAX_STEPS:
         fail("simulation.timestep", f"{sc.duration:g} s at {sc.timestep:g} s steps is {sc.duration / sc.timestep:.3g} steps "
              f"(limit {MAX_STEPS:g})", "use a longer timestep or a shorter duration")

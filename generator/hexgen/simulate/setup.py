@@ -93,14 +93,21 @@ def gait_groups(robot: Robot, source: str) -> tuple[tuple[int, ...], tuple[int, 
 def stand_pose(robot: Robot, overrides=(), source: str = "") -> np.ndarray:
     """Standing joint angles: the description's, with the scenario's [body].stand "LEG.JOINT" patterns applied
     in file order (a later pattern wins)."""
+    joints = [jt for leg in robot.legs for jt in leg.model.joints]
     names = [f"{leg.name}.{jt.name}" for leg in robot.legs for jt in leg.model.joints]
-    q = np.array([float(jt.stand.radians) for leg in robot.legs for jt in leg.model.joints])
+    q = np.array([float(jt.stand.radians) for jt in joints])
     for pattern, angle in overrides:
         hit = [k for k, name in enumerate(names) if fnmatch.fnmatchcase(name, pattern)]
         if not hit:
             raise DescriptionError(source, f"body.stand.{pattern}", "matches no joint of the robot",
                                    f"use LEG.JOINT names such as {names[0]} or {names[0].split('.')[0]}.*")
         q[hit] = angle
+        for k in hit:   # the posture, not a foot target later, is what is wrong
+            jt = joints[k]
+            if not jt.lower.radians - 1e-12 <= angle <= jt.upper.radians + 1e-12:
+                raise DescriptionError(source, f"body.stand.{pattern}", f"{angle:g} rad for {names[k]} is outside its "
+                                       f"limits [{jt.lower.radians:.4g}, {jt.upper.radians:.4g}] rad",
+                                       "pick standing angles within the joint limits")
     return q
 
 
