@@ -318,3 +318,11 @@ def test_firmware_output_path_make_cannot_take_is_refused(tmp_path, capsys):
     assert main(["firmware", "test", str(PAPER), "-o", str(out), "--target", "cortex-m4f", "-q"]) == 2
     err = capsys.readouterr().err
     assert "-o" in err and "pass a plain one" in err and not out.exists()
+
+
+def test_a_stand_outside_the_joint_limits_is_blamed_on_the_stand(tmp_path, capsys):
+    """It was refused as an unreachable foot target, whose advice (path, step height) cannot help."""
+    path = mutate(tmp_path, '[body]\n', '[body]\nstand = { "*.*" = "3 rad" }\n', source=SCENARIO, name="scenario.toml")
+    code, _, err = run(capsys, "simulate", "--scenario", path, "-q", "-o", tmp_path / "out")
+    assert code == 2 and "body.stand.*.*" in err and "outside its limits" in err and "foot target" not in err, err
+    assert not (tmp_path / "out").exists()

@@ -66,6 +66,7 @@ def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quie
     refusal = static_gait_refusal(robot, scenario)
     if refusal:
         raise PlanError(refusal)
+    stand_pose(robot, scenario.stand, scenario.source)   # a bad posture is said before minutes of building
     lib = controller_lib or build_library(robot, folder / "controller", say)
     terrain = Terrain(scenario.terrain, scenario.terrain_amplitude, scenario.terrain_wavelength, scenario.seed,
                       centre=tuple(0.5 * (np.array(scenario.start) + np.array(scenario.end))),
