@@ -222,6 +222,28 @@ def test_a_run_killed_between_the_renames_loses_nothing(tmp_path, capsys):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["gen"]
 
 
+def test_an_old_copy_that_resists_removal_is_no_failed_write(tmp_path, capsys, monkeypatch):
+    """Replacing a folder whose files cannot be removed at first (a read-only folder of the user's; as root the
+    test makes unlink fail once instead): the write succeeded, so it says so, and no hidden copy stays behind
+    (it said "nothing was changed" with the folder already replaced, and left .gen.hexgen-tmp-*)."""
+    import shutil
+    gen = tmp_path / "gen"
+    assert run(capsys, "generate", PAPER, "-o", gen, "-q")[0] == 0
+    (gen / "hexgen.h").write_text("/* OLD-COPY-MARKER */")
+    real_unlink, failed = os.unlink, []
+
+    def unlink_fails_once(path, *args, **kwargs):
+        if not failed:   # only the replaced copy is removed in this run (rmtree unlinks by name, relative to a dir fd)
+            failed.append(path)
+            raise PermissionError(13, "Permission denied", str(path))
+        return real_unlink(path, *args, **kwargs)
+    monkeypatch.setattr(shutil.os, "unlink", unlink_fails_once)
+    code, _, err = run(capsys, "generate", PAPER, "-o", gen, "-q")
+    assert code == 0 and failed, err
+    assert "OLD-COPY-MARKER" not in (gen / "hexgen.h").read_text()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["gen"]
+
+
 def test_missing_optional_dependency_names_the_extra(monkeypatch, capsys):
     import builtins
     real_import = builtins.__import__

@@ -20,6 +20,7 @@ import errno
 import json
 import os
 import shutil
+import sys
 import tempfile
 from pathlib import Path
 
@@ -73,6 +74,22 @@ def _recover(out: Path) -> None:
         shutil.rmtree(stale, ignore_errors=True)
 
 
+def _remove_old_copy(path: Path) -> None:
+    """Remove the replaced folder, making read-only parts writable first (a user's read-only folder); what
+    still cannot go is named once (the next write removes it: _recover)."""
+    def writable_and_retry(func, name, _):
+        try:
+            os.chmod(os.path.dirname(name) or ".", 0o700)
+            os.chmod(name, 0o700)
+            func(name)
+        except OSError:
+            pass
+    shutil.rmtree(path, onerror=writable_and_retry)
+    if path.exists():
+        print(f"hexgen: the replaced copy {path} could not be removed; the next write there removes it",
+              file=sys.stderr)
+
+
 def _user_entries(out: Path) -> list[str]:
     """Entries of a hexgen-written folder that its manifest does not list."""
     try:
@@ -113,22 +130,24 @@ def write_tree(files: dict[str, str], out_dir: str | Path) -> WrittenFolder:
             else:
                 shutil.copy2(src, tmp / name, follow_symlinks=False)
         os.chmod(tmp, 0o755)
+        old = None
         if not out.exists():
             os.rename(tmp, out)
         elif _exchange(tmp, out):
-            shutil.rmtree(tmp)          # tmp now holds the old folder
+            old = tmp                   # tmp now holds the old folder
         else:
             old = Path(tempfile.mkdtemp(prefix=f".{out.name}.hexgen-old-", dir=out.parent))
             os.rmdir(old)
             os.rename(out, old)
             os.rename(tmp, out)
-            shutil.rmtree(old)
     except OSError as e:
         shutil.rmtree(tmp, ignore_errors=True)
         raise OutputFolderError(f"cannot write {out}: {e.strerror}; nothing was changed there") from None
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
+    if old is not None:   # the new folder is in place: removing the old copy is no longer part of the write
+        _remove_old_copy(old)
     result = WrittenFolder(out)
     result.kept = tuple(kept)
     return result
