@@ -26,8 +26,8 @@ sys.path.insert(0, str(ROOT / "generator"))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 warnings.filterwarnings("ignore")
 
-from hexgen.build import runtime_dir  # noqa: E402
-from hexgen.build.model import build_model  # noqa: E402
+from hexgen.toolchain import runtime_dir  # noqa: E402
+from hexgen.toolchain.model import build_model  # noqa: E402
 from hexgen.description import load_robot  # noqa: E402
 from hexgen.description.scenario import load_scenario  # noqa: E402
 from hexgen.simulate import simulate  # noqa: E402

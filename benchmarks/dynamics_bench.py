@@ -31,7 +31,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "generator"))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from hexgen.build import build_host  # noqa: E402
+from hexgen.toolchain import build_host  # noqa: E402
 from hexgen.check.reference import LegReference, RobotReference  # noqa: E402
 from hexgen.description import load_robot  # noqa: E402
 from hexgen.emit.generate import generate  # noqa: E402

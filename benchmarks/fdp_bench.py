@@ -37,7 +37,7 @@ sys.path.insert(0, str(ROOT / "generator"))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 warnings.filterwarnings("ignore")
 
-from hexgen.build import build_host, runtime_dir  # noqa: E402
+from hexgen.toolchain import build_host, runtime_dir  # noqa: E402
 from hexgen.check.reference import LegReference  # noqa: E402
 from hexgen.description import load_robot  # noqa: E402
 from hexgen.emit.generate import generate  # noqa: E402

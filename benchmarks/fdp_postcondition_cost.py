@@ -25,7 +25,7 @@ sys.path.insert(0, str(ROOT / "generator"))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from fdp_bench import OPT, gait_instances, write_instances  # noqa: E402
-from hexgen.build import build_host, runtime_dir  # noqa: E402
+from hexgen.toolchain import build_host, runtime_dir  # noqa: E402
 from hexgen.description import load_robot  # noqa: E402
 from hexgen.emit.generate import generate  # noqa: E402
 from hexgen.emit.writer import write_tree  # noqa: E402

@@ -22,7 +22,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "generator"))
 
-from hexgen.build import build_host  # noqa: E402
+from hexgen.toolchain import build_host  # noqa: E402
 from hexgen.description import load_robot  # noqa: E402
 from hexgen.emit.generate import generate  # noqa: E402
 from hexgen.emit.writer import write_tree  # noqa: E402

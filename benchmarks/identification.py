@@ -22,7 +22,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "generator"))
 
-from hexgen.build.model import build_model  # noqa: E402
+from hexgen.toolchain.model import build_model  # noqa: E402
 from hexgen.check.base_numeric import numeric_base_values  # noqa: E402
 from hexgen.check.reference import LegReference  # noqa: E402
 from hexgen.cli import main  # noqa: E402

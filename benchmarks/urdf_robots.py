@@ -21,9 +21,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "generator"))
 sys.path.insert(0, str(ROOT / "tests"))
 
-from hexgen.build.host import build_host  # noqa: E402
+from hexgen.toolchain.host import build_host  # noqa: E402
 from hexgen.check.verify import verify  # noqa: E402
-from hexgen.description.urdf_import import import_urdf  # noqa: E402
+from hexgen.description.urdf.importer import import_urdf  # noqa: E402
 from hexgen.emit.generate import generate  # noqa: E402
 from hexgen.emit.writer import write_tree  # noqa: E402
 from hexgen.runtime import HexgenLibrary  # noqa: E402

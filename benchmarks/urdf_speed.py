@@ -34,9 +34,9 @@ sys.path.insert(0, str(ROOT / "generator"))
 sys.path.insert(0, str(ROOT / "tests"))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from hexgen.build.host import build_host  # noqa: E402
+from hexgen.toolchain.host import build_host  # noqa: E402
 from hexgen.check.pinocchio_reference import PinocchioRobot  # noqa: E402
-from hexgen.description.urdf_import import import_urdf  # noqa: E402
+from hexgen.description.urdf.importer import import_urdf  # noqa: E402
 from hexgen.emit.generate import generate  # noqa: E402
 from hexgen.emit.writer import write_tree  # noqa: E402
 import pinocchio_casadi  # noqa: E402

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hexgen.build.model import build_model
+from hexgen.toolchain.model import build_model
 from hexgen.description import load_robot
 
 ROOT = Path(__file__).resolve().parents[1]

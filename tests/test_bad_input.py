@@ -274,7 +274,7 @@ def test_build_in_a_path_make_cannot_take(tmp_path):
     """Blanks, ':', '#', '$' and '%' in the output path (make splits or interprets them): the build goes
     through plain symlinks and the library lands where it was asked for."""
     import numpy as np
-    from hexgen.build.model import build_model
+    from hexgen.toolchain.model import build_model
     folder = tmp_path / "My Robots #1: $x %y"
     robot = load_robot(PAPER)
     gen, lib = build_model(robot, folder)

@@ -12,7 +12,7 @@ import pytest
 from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
-from hexgen.build.model import build_model
+from hexgen.toolchain.model import build_model
 from hexgen.check.fdp_checks import promise_violation
 from hexgen.check.reference import LegReference
 from hexgen.description import load_robot

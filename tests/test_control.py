@@ -159,7 +159,7 @@ def test_control_step_compensates_the_joint_friction_of_the_description(tmp_path
     step's torques against the NumPy control law plus FV qd + FC sign(qd) (linear below 0.05 rad/s), joints
     both above and below that speed, with and without feet on the ground."""
     import re
-    from hexgen.build.model import build_model
+    from hexgen.toolchain.model import build_model
     from hexgen.check.control_reference import friction_compensation
     from hexgen.description import load_robot
     from conftest import PAPER

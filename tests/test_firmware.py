@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import pytest
 
-from hexgen.build.cross import TARGETS, Target, build_image, parse_run, run_image
-from hexgen.build.firmware import FLASH_LIMIT, STACK_LIMIT, prepare, report
-from hexgen.build.firmware_markdown import markdown
+from hexgen.toolchain.cross import TARGETS, Target, build_image, parse_run, run_image
+from hexgen.toolchain.firmware import FLASH_LIMIT, STACK_LIMIT, prepare, report
+from hexgen.toolchain.firmware_markdown import markdown
 from hexgen.description import load_robot
 
 from conftest import PAPER, require_system
@@ -72,7 +72,7 @@ def test_the_sanitizers_do_report_a_planted_overflow(tmp_path):
     """The sanitizer flags and the report detection used above can fail: a read past an array."""
     import re
     import subprocess
-    from hexgen.build.firmware import SANITIZE
+    from hexgen.toolchain.firmware import SANITIZE
     src = tmp_path / "oob.c"
     src.write_text("int main(int argc, char **argv) { int a[4] = {0}; (void)argv; return a[argc + 3]; }\n")
     subprocess.run(["cc", *SANITIZE.split(), str(src), "-o", str(tmp_path / "oob")], check=True)

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hexgen.build import build_host
+from hexgen.toolchain import build_host
 from hexgen.check.reference import LegReference
 from hexgen.description import load_robot
 from hexgen.emit.generate import generate

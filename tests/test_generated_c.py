@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from hexgen.build import runtime_dir
+from hexgen.toolchain import runtime_dir
 from hexgen.description import load_robot
 from hexgen.emit.generate import generate
 

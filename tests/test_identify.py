@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hexgen.build.model import build_model
+from hexgen.toolchain.model import build_model
 from hexgen.check.base_numeric import numeric_base_values
 from hexgen.check.reference import LegReference
 from hexgen.cli import main
@@ -320,7 +320,7 @@ def _with_friction(text: str, viscous: str, coulomb: str) -> str:
                   text, flags=re.M)
 
 
-def test_identification_with_joint_friction(bench, tmp_path):
+def test_identification_with_joint_friction(bench, tmp_path, capsys):
     """Truth with viscous and Coulomb friction (MuJoCo's damping and frictionloss on the bench), prior
     50 % off on them: FV and FC within 2 % of the values the test chose, the rigid-body base parameters
     as without friction."""
@@ -353,3 +353,35 @@ def test_identification_with_joint_friction(bench, tmp_path):
     for name in ("ZZ1R", "XX2R", "ZZ2R", "MX2R", "XX3R", "ZZ3", "MX3", "IA3"):
         k = [base.base[i].name for i in inertial].index(name)
         assert abs(got[k] - want[k]) <= 0.02 * abs(want[k]), (name, got[k], want[k])
+    # the same log from a prior without friction fields: no friction can be fitted, and a fit that leaves it
+    # out is wrong (issue 29: written with exit 0, validation error 20-45 %): refused, saying to add friction
+    code = main(["identify", str(folder / "prior.toml"), str(tmp_path / "bench.npz"), "-o", str(tmp_path / "nf.toml"), "-q"])
+    err = capsys.readouterr().err
+    assert code == 2 and "models no joint friction" in err and not (tmp_path / "nf.toml").exists(), err
+
+
+def test_the_priors_comments_stay_at_their_keys(paper):
+    """Issue 29: 11 of the paper description's 53 comments were lost and 4 moved to another line; now every
+    comment of the prior is in the identified file, each key where it was, its comment after it."""
+    from hexgen.identify.write import link_values, updated_text
+    from hexgen.symbolic.regressor import KINDS
+    robot = paper[0]
+    model = robot.leg_models[0]
+    x = []
+    for jt in model.joints:   # standard parameters (about the link frame) of the description itself
+        m, c, inertia = float(jt.link.mass), np.array([float(v) for v in jt.link.com]), np.array(
+            [[float(v) for v in row] for row in jt.link.inertia])
+        I_O = inertia + m * (c @ c * np.eye(3) - np.outer(c, c))
+        p = dict(XX=I_O[0, 0], XY=I_O[0, 1], XZ=I_O[0, 2], YY=I_O[1, 1], YZ=I_O[1, 2], ZZ=I_O[2, 2], MX=m * c[0],
+                 MY=m * c[1], MZ=m * c[2], M=m, IA=float(jt.motor_inertia))
+        x += [p[k] for k in KINDS]
+    text = PAPER.read_text()
+    out = updated_text(text, {model.name: link_values(np.array(x, float), model.dof)}, ["identified"])
+    comments = lambda s: [line.split("#", 1)[1].strip() for line in s.splitlines() if "#" in line]   # noqa: E731
+    assert set(comments(text)) <= set(comments(out))
+    keys = lambda s: [line.split("=", 1)[0].strip() for line in s.splitlines() if "=" in line and not line.lstrip().startswith("#")]  # noqa: E731
+    assert keys(out) == keys(text)                              # same keys, same order: nothing moved
+    for line in text.splitlines():                              # a key's comment stays on the key's line
+        if "=" in line and "#" in line and not line.lstrip().startswith("#"):
+            key, comment = line.split("=", 1)[0].strip(), line.split("#", 1)[1].strip()
+            assert any(o.split("=", 1)[0].strip() == key and comment in o for o in out.splitlines()), (key, comment)

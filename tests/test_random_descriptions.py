@@ -14,7 +14,7 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from hexgen.build.model import build_model
+from hexgen.toolchain.model import build_model
 from hexgen.check.base_numeric import check_base_parameters
 from hexgen.check.reference import LegReference
 from hexgen.description import DescriptionError

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hexgen.build.model import build_model
+from hexgen.toolchain.model import build_model
 from hexgen.check.reference import RobotReference
 from hexgen.cli import main
 from hexgen.description import load_robot

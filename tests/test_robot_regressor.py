@@ -148,7 +148,7 @@ def test_joint_friction_columns_in_both_regressors(tmp_path):
     """A description with joint friction: FV_j, FC_j are base parameters of the leg and of the robot, and
     Y pi equals the generated rigid-body ID plus FV qd + FC sign(qd), written out here (0 at rest)."""
     import re
-    from hexgen.build.model import build_model
+    from hexgen.toolchain.model import build_model
     from hexgen.description import load_robot
     from conftest import PAPER
     path = tmp_path / "friction.toml"

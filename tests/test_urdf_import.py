@@ -10,12 +10,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hexgen.build.model import build_model
+from hexgen.toolchain.model import build_model
 from hexgen.check.reference import LegReference
 from hexgen.check.verify import format_table, verify
 from hexgen.cli import main
 from hexgen.description import DescriptionError, load_robot
-from hexgen.description.urdf_import import import_urdf
+from hexgen.description.urdf.importer import import_urdf
 
 from conftest import PAPER, QUADRUPED, REAL_ROBOTS, robots_folder
 
@@ -60,8 +60,8 @@ def test_decompose_gives_the_rows_of_any_transform():
     from hexgen.check.reference import mdh
     from hexgen.description.model import MdhRow
     from hexgen.description.units import Angle
-    from hexgen.description.urdf_mdh import decompose
-    from hexgen.description.urdf_read import rotation_about
+    from hexgen.description.urdf.mdh import decompose
+    from hexgen.description.urdf.read import rotation_about
     rng = np.random.default_rng(5)
     for i in range(400):
         axis = rng.normal(size=3) if i % 4 else np.array([0, 0, rng.choice([-1.0, 1.0])])   # every 4th: parallel z

@@ -38,7 +38,7 @@ def test_verification_catches_a_wrong_model(tmp_path):
     wrong_model = dataclasses.replace(model, joints=model.joints[:2] + (heavier,))
     wrong = dataclasses.replace(robot, leg_models=(wrong_model,),
                                 legs=tuple(dataclasses.replace(leg, model=wrong_model) for leg in robot.legs))
-    from hexgen.build import build_host
+    from hexgen.toolchain import build_host
     from hexgen.emit.generate import generate
     from hexgen.emit.writer import write_tree
     from hexgen.runtime import HexgenLibrary

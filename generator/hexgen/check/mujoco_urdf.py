@@ -44,8 +44,8 @@ def lump_fixed_links(robot: Robot, root) -> list[str]:
     1e-6 kg base with a singular inertia, ANYmal C's cameras that break the triangle inequality) would make it
     refuse the whole robot, although the bodies they belong to are physical. Returns the links MuJoCo would
     have refused, for the one line the plant prints."""
-    from ..description.urdf_legs import fixed_joint_bodies
-    from ..description.urdf_read import read_urdf
+    from ..description.urdf.legs import fixed_joint_bodies
+    from ..description.urdf.read import read_urdf
     body_of, bodies = fixed_joint_bodies(read_urdf(robot.urdf.file))
     refused = [link.get("name") for link in root.findall("link") if _refused_by_mujoco(link)]
     for link in root.findall("link"):

@@ -6,11 +6,11 @@ from .loader import load_toml_robot
 
 
 def load_robot(path) -> Robot:
-    """Load and validate a robot description: TOML, or a URDF imported on the fly (description.urdf_import,
+    """Load and validate a robot description: TOML, or a URDF imported on the fly (description.urdf.importer,
     which builds on the TOML loader). Raises DescriptionError on any problem."""
     from pathlib import Path
     if Path(path).suffix.lower() == ".urdf":
-        from .urdf_import import import_urdf
+        from .urdf.importer import import_urdf
         return import_urdf(path).robot
     return load_toml_robot(path)
 

@@ -16,7 +16,7 @@ import numpy as np
 from .errors import DescriptionError
 from .model import Body, Leg, Mount, Robot
 from .leg_model_table import leg_model
-from .urdf_source import read_urdf_table
+from .urdf.source import read_urdf_table
 from .units import MIN_MAGNITUDE, Angle, UnitError, check_range, example_unit, exact_number, parse_angle, parse_quantity, unit_factor
 
 FORMAT_VERSION = 1

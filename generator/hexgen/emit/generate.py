@@ -7,11 +7,10 @@ from dataclasses import dataclass, replace
 from typing import Callable
 
 from ..description.model import Robot
-from ..symbolic.functions import SymbolicFunction, leg_model_functions, robot_function
+from ..symbolic.base_inertias import base_inertias, robot_base_inertias
+from ..symbolic.functions import (SymbolicFunction, base_regressor_function, leg_model_functions, robot_function,
+                                  robot_regressor_function)
 from ..symbolic.ik import supports_analytic_ik
-from ..symbolic.inertias import base_inertias, robot_base_inertias
-from ..symbolic.regressor import base_regressor_function
-from ..symbolic.robot_regressor import robot_regressor_function
 from .bounds import free_input_exponent
 from .c_printer import is_polynomial, kernel_body, lanes_body, op_count
 from .casadi_bridge import to_casadi

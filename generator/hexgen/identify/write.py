@@ -9,7 +9,7 @@ import re
 import numpy as np
 
 from ..description.loader import load_robot_text
-from ..description.urdf_toml import num
+from ..description.urdf.write import num
 from ..symbolic.regressor import KINDS
 
 _HEADER = re.compile(r"^\s*\[\[?\s*([^\]]+?)\s*\]\]?\s*(#.*)?$")
@@ -36,25 +36,57 @@ def link_values(x: np.ndarray, n_links: int) -> list[dict]:
 
 
 def _replace_keys(lines: list[str], start: int, end: int, values: dict[str, str]) -> list[str]:
-    """lines[start:end] is one table's body: drop the keys in ``values`` (with continuation lines) and
-    append them anew at the table's end."""
-    body, i, depth, skipping = [], start, 0, False
+    """lines[start:end] is one table's body: each key in ``values`` is replaced where it stands (a value over
+    several lines becomes one), keeping the comment that followed its value; keys the table lacks are appended
+    at its end."""
+    body, i, pending = [], start, dict(values)
     while i < end:
         line = lines[i]
-        key = line.split("=", 1)[0].strip() if "=" in line and not skipping else None
-        if key in values:
-            skipping = True
-            depth = 0
-        if skipping:
-            depth += line.count("[") + line.count("{") - line.count("]") - line.count("}")
-            if depth <= 0:
-                skipping = False
-        else:
+        key = line.split("=", 1)[0].strip() if "=" in line else None
+        if key not in pending:
             body.append(line)
-        i += 1
+            i += 1
+            continue
+        depth, last = 0, i
+        while True:   # the value's lines: until its brackets and braces close
+            code = _code(lines[last])
+            depth += code.count("[") + code.count("{") - code.count("]") - code.count("}")
+            if depth <= 0 or last + 1 >= end:
+                break
+            last += 1
+        comments = [c for c in (_comment(lines[k]) for k in range(i, last + 1)) if c]
+        indent = line[:len(line) - len(line.lstrip())]
+        body.append(f"{indent}{key} = {pending.pop(key)}" + (f"   {' '.join(comments)}" if comments else ""))
+        i = last + 1
     while body and not body[-1].strip():
         body.pop()
-    return body + [f"{k} = {v}" for k, v in values.items()] + [""]
+    return body + [f"{k} = {v}" for k, v in pending.items()] + [""]
+
+
+def _split_comment(line: str) -> tuple[str, str]:
+    """(code, comment) of a TOML line: the first # outside a string starts the comment."""
+    quote, escaped = None, False
+    for k, c in enumerate(line):
+        if quote:
+            if escaped:
+                escaped = False
+            elif c == "\\" and quote == '"':
+                escaped = True
+            elif c == quote:
+                quote = None
+        elif c in "\"'":
+            quote = c
+        elif c == "#":
+            return line[:k], line[k:].rstrip()
+    return line, ""
+
+
+def _code(line: str) -> str:
+    return _split_comment(line)[0]
+
+
+def _comment(line: str) -> str:
+    return _split_comment(line)[1]
 
 
 def updated_text(text: str, identified: dict[str, list[dict]], comment: list[str]) -> str:

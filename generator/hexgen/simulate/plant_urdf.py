@@ -98,3 +98,11 @@ class UrdfMujocoPlant(MujocoPlant):
         forces, slide = self.contacts()
         return PlantState(float(d.time), d.qpos[self.qadr].copy(), d.qvel[self.vadr].copy(), body_p, R, body_v,
                           omega_body, feet, forces, slide)
+
+
+def make_mujoco_plant(robot, terrain, timestep: float, foot_radius: float) -> MujocoPlant:
+    """MuJoCo from the original URDF for an imported robot ([urdf] table), else from hexgen's MJCF export
+    (here, above both plants, so that neither module imports the other's)."""
+    if robot.urdf is not None:
+        return UrdfMujocoPlant(robot, terrain, timestep, foot_radius)
+    return MujocoPlant(robot, terrain, timestep, foot_radius)

@@ -173,11 +173,3 @@ class MujocoPlant:
         forces, slide = self.contacts()
         return PlantState(float(d.time), d.qpos[7:].copy(), d.qvel[6:].copy(), d.qpos[:3].copy(), R,
                           d.qvel[:3].copy(), d.qvel[3:6].copy(), feet, forces, slide)
-
-
-def make_mujoco_plant(robot, terrain, timestep: float, foot_radius: float):
-    """MuJoCo from the original URDF for an imported robot ([urdf] table), else from hexgen's MJCF export."""
-    if robot.urdf is not None:
-        from .plant_urdf import UrdfMujocoPlant
-        return UrdfMujocoPlant(robot, terrain, timestep, foot_radius)
-    return MujocoPlant(robot, terrain, timestep, foot_radius)

@@ -19,7 +19,8 @@ import numpy as np
 from ..control.joint_space import joint_state
 from ..control.stability import convex_hull, loaded_legs, margin
 from ..description import DescriptionError
-from .plants import ModelPlant, make_mujoco_plant
+from .plant_urdf import make_mujoco_plant
+from .plants import ModelPlant
 from .rolling import RollingFeet
 from .setup import (PlanError, build_library, check_reachable, check_stability, make_plan, mismatched, stand_pose,
                     static_gait_refusal)

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..build.model import build_model
+from ..toolchain.model import build_model
 from ..control import GaitSchedule, Plan
 from ..control.gait_table import GaitError, PhaseTableSchedule, custom_table, standard_table
 from ..control.joint_space import joint_state

@@ -120,29 +120,3 @@ def regressor_columns(prog: Program, model: LegModel, chain: Chain, qd, qdd, g) 
             tau = link_unit_columns(prog, chain, j, kind, ws[j], dws[j], dvs[j], qdd)[0]
             columns.append(sp.Matrix([prog.let(t) for t in tau]))
     return columns + [sp.Matrix(c) for c in friction_columns(model, qd)]
-
-
-def base_regressor_function(model: LegModel):
-    """(SymbolicFunction "regressor": Y_b(cs, qd, qdd, g), n x nb row-major, mount frame; BaseParameters).
-    With friction in the description, tau = Y_b pi_b is the rigid-body torque plus FV qd + FC sign(qd)."""
-    import time
-    from .base_parameters import base_parameters
-    from .functions import SymbolicFunction, _port, _vec
-    from .kinematics import build_chain
-    t0 = time.perf_counter()
-    n = model.dof
-    cq, sq, qd, qdd = _vec("cq", n), _vec("sq", n), _vec("qd", n), _vec("qdd", n)
-    g = sp.Matrix(_vec("g", 3))
-    prog = Program("r")
-    chain = build_chain(prog, model, cq, sq)
-    columns = regressor_columns(prog, model, chain, qd, qdd, g)
-    base = base_parameters(model)
-    Yb = sp.Matrix.hstack(*[columns[b.column] for b in base.base])
-    fn = SymbolicFunction(
-        "regressor", "base-parameter regressor: tau = Y_b pi_b on a fixed body, unloaded foot",
-        (_port("cs", cq + sq, (2 * n, 1), "cos(q_i) then sin(q_i) of the joint angles"),
-         _port("qd", qd, (n, 1), "joint rates (rad/s)"), _port("qdd", qdd, (n, 1), "joint accelerations (rad/s^2)"),
-         _port("g", g, (3, 1), "gravity acceleration, mount frame (m/s^2)")),
-        (_port("Y", Yb, (n, len(base.base)), "row-major n x nb; tau (N*m) per unit base parameter"),),
-        prog.definitions, time.perf_counter() - t0)
-    return fn, base

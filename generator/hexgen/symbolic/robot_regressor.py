@@ -19,7 +19,6 @@ tau only). check/base_numeric.py checks the count and the combinations numerical
 
 from __future__ import annotations
 
-import time
 
 import sympy as sp
 
@@ -105,28 +104,3 @@ def robot_regressor_columns(prog: Program, robot: Robot, cq, sq, qd, qdd, g, ome
             col[j * n:(j + 1) * n] = tau
             columns.append(sp.Matrix(col))
     return columns
-
-
-def robot_regressor_function(robot: Robot):
-    """(SymbolicFunction "robot_regressor": Y_b, (L n + 6) x nb row-major, body frame; BaseParameters)."""
-    from .functions import SymbolicFunction, _port, robot_symbols
-    t0 = time.perf_counter()
-    L, n = robot.num_legs, robot.leg_dof
-    cq, sq, qd, qdd, (g, w, dw, acc) = robot_symbols(L, n)
-    prog = Program("z")
-    columns = robot_regressor_columns(prog, robot, cq, sq, qd, qdd, g, w, dw, acc)
-    base = robot_base_parameters(robot)
-    Yb = sp.Matrix.hstack(*[columns[b.column] for b in base.base])
-    flat = lambda vs: tuple(x for v in vs for x in v)
-    fn = SymbolicFunction(
-        "robot_regressor", "full-robot base regressor: [tau; W] = Y_b pi_b, every foot unloaded",
-        (_port("cs", flat(cq) + flat(sq), (2 * L * n, 1), "cos(q) of all joints, leg-major, then sin(q)"),
-         _port("qd", flat(qd), (L * n, 1), "joint rates (rad/s)"),
-         _port("qdd", flat(qdd), (L * n, 1), "joint accelerations (rad/s^2)"),
-         _port("g", g, (3, 1), "gravity, body frame (m/s^2)"),
-         _port("omega", w, (3, 1), "platform angular velocity, body frame (rad/s)"),
-         _port("domega", dw, (3, 1), "platform angular acceleration, body frame (rad/s^2)"),
-         _port("accel", acc, (3, 1), "body-frame origin's linear acceleration, body frame (m/s^2)")),
-        (_port("Y", Yb, (L * n + 6, len(base.base)), "row-major (L n + 6) x nb: joint torques then the wrench"),),
-        prog.definitions, time.perf_counter() - t0)
-    return fn, base

@@ -1,5 +1,5 @@
 """The warm-start memory of hx_fdp_solve_warm / hx_control_step_warm (hx_fdp.h) for the ctypes harness,
-mixed into runtime.HexgenLibrary (WarmStartCalls)."""
+mixed into HexgenLibrary (runtime/library.py) (WarmStartCalls)."""
 
 from __future__ import annotations
 
@@ -33,7 +33,7 @@ class FdpWarmStart:
 
 
 class WarmStartCalls:
-    """Mixed into runtime.HexgenLibrary: a fresh warm-start memory for its fdp_solve / control_step."""
+    """Mixed into HexgenLibrary (runtime/library.py): a fresh warm-start memory for its fdp_solve / control_step."""
 
     def fdp_warm_start(self) -> FdpWarmStart:
         """A zeroed hx_fdp_warm for fdp_solve(warm=...) / control_step(warm=...)."""

@@ -1,4 +1,4 @@
-"""The ctypes calls of hx_regressor.h, mixed into runtime.HexgenLibrary (absent from folders generated
+"""The ctypes calls of hx_regressor.h, mixed into HexgenLibrary (runtime/library.py) (absent from folders generated
 before it: then no method here is registered and max_base_parameters is 0)."""
 
 from __future__ import annotations
@@ -6,6 +6,8 @@ from __future__ import annotations
 import ctypes
 
 import numpy as np
+
+from .errors import HexgenStatusError
 
 
 class RegressorCalls:
@@ -34,7 +36,6 @@ class RegressorCalls:
     def leg_base_parameter_names(self, leg) -> list[str]:
         count = self._lib.hx_leg_base_parameter_count(int(leg))
         if count < 0:
-            from .runtime import HexgenStatusError
             raise HexgenStatusError("hx_leg_base_parameter_count", -count, self.status_string(-count))
         return [self._lib.hx_leg_base_parameter_name(int(leg), k).decode() for k in range(count)]
 

@@ -4,7 +4,7 @@ test:   generate the robot in float and double, build the host libraries, write 
         vectors (hexgen.check.vectors), cross-build a test image per target and run it (QEMU for the
         Cortex-M and aarch64 targets, natively under ASan + UBSan for host-sanitize); fails if any
         function misses its tolerance or a sanitizer reports.
-report: test + the static figures (hexgen.build.footprint) -> report.json and a Markdown report.
+report: test + the static figures (hexgen.toolchain.footprint) -> report.json and a Markdown report.
 fuzz:   the libFuzzer harness (c_runtime/firmware/fw_fuzz.c, clang, ASan + UBSan) for a bounded time.
 """
 

@@ -12,9 +12,9 @@ import math
 import os
 from pathlib import Path
 
-from .urdf_legs import LegChain, LegLayout, identifier
-from .urdf_mdh import LegMdh
-from .urdf_read import UrdfJoint, UrdfRobot
+from .legs import LegChain, LegLayout, identifier
+from .mdh import LegMdh
+from .read import UrdfJoint, UrdfRobot
 
 DEFAULT_FRICTION = 0.6
 PLACEHOLDER_EFFORT = 100.0  # N*m, when the URDF gives none

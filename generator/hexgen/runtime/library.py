@@ -1,4 +1,4 @@
-"""ctypes harness: load a built libhexgen.so and call every public function with numpy arrays.
+"""The library loader: load a built libhexgen.so and call every public function with numpy arrays.
 
     model = HexgenLibrary("build/libhexgen.so", "generated/hexgen.json")
     p = model.leg_fk(0, q)                      # raises HexgenStatusError on a non-zero status
@@ -15,13 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .runtime_regressor import RegressorCalls
-from .runtime_warm import WarmStartCalls
-
-class HexgenStatusError(RuntimeError):
-    def __init__(self, function: str, status: int, message: str):
-        self.function, self.status = function, status
-        super().__init__(f"{function} returned {status}: {message}")
+from .errors import HexgenStatusError
+from .regressor import RegressorCalls
+from .warm import WarmStartCalls
 
 
 class FdpResult:

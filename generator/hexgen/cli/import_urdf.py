@@ -7,8 +7,10 @@ import sys
 import time
 from pathlib import Path
 
+from .common import write_file_atomically
 
-def register(sub, write_file_atomically) -> None:
+
+def register(sub) -> None:
     p = sub.add_parser("import", help="turn a URDF (floating base, serial revolute legs) into a hexgen description")
     p.add_argument("urdf", help="robot URDF file (meshes are not needed and never read)")
     p.add_argument("-o", "--output", required=True, help="description to write (TOML); nothing is written on an error")
@@ -19,14 +21,14 @@ def register(sub, write_file_atomically) -> None:
     p.add_argument("--foot-offset", metavar="X,Y,Z", help="foot point in the foot link's frame (m), for every leg "
                                                           "(default: centre of the foot link's collision sphere, else its origin)")
     p.add_argument("-q", "--quiet", action="store_true")
-    p.set_defaults(func=lambda args: cmd_import(args, write_file_atomically))
+    p.set_defaults(func=cmd_import)
 
 
-def cmd_import(args, write_file_atomically) -> int:
-    from .description.errors import DescriptionError
-    from .description.urdf_import import import_urdf
-    from .description.urdf_legs import parse_vector
-    from .emit.writer import refuse_overwriting_inputs
+def cmd_import(args) -> int:
+    from ..description.errors import DescriptionError
+    from ..description.urdf.importer import import_urdf
+    from ..description.urdf.legs import parse_vector
+    from ..emit.writer import refuse_overwriting_inputs
     t0 = time.perf_counter()
     urdf, out = Path(args.urdf), Path(args.output)
     refuse_overwriting_inputs(out, {"input URDF": urdf})

@@ -1,7 +1,7 @@
 """`hexgen import`: a URDF file -> a hexgen description (TOML text), in four plain steps.
 
-read (urdf_read: parse and check) -> find the legs (urdf_legs: merge fixed links, find the serial
-chains and the feet) -> MDH rows (urdf_mdh: frames and inertias) -> TOML text (urdf_toml). The text is
+read (read.py: parse and check) -> find the legs (legs.py: merge fixed links, find the serial
+chains and the feet) -> MDH rows (mdh.py: frames and inertias) -> TOML text (write.py). The text is
 then loaded by the ordinary loader, so an imported robot passes exactly the checks a hand-written one does.
 """
 
@@ -16,13 +16,13 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import DescriptionError
-from .loader import load_robot_text
-from .model import Robot
-from .urdf_legs import LegLayout, find_legs
-from .urdf_mdh import NearParallelAxes, legs_to_mdh
-from .urdf_read import UrdfRobot, read_urdf
-from .urdf_toml import description_text
+from ..errors import DescriptionError
+from ..loader import load_robot_text
+from ..model import Robot
+from .legs import LegLayout, find_legs
+from .mdh import NearParallelAxes, legs_to_mdh
+from .read import UrdfRobot, read_urdf
+from .write import description_text
 
 
 @dataclass(frozen=True)

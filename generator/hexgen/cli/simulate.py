@@ -7,23 +7,41 @@ import shutil
 import sys
 from pathlib import Path
 
+from .common import progress, seconds, seed
 
-def cmd_simulate(args, progress) -> int:
+
+def register(sub) -> None:
+    p = sub.add_parser("simulate", help="closed-loop walk: the generated controller on the model or MuJoCo plant")
+    p.add_argument("config", nargs="?", default="configs/hexapod_paper.toml", help="robot description (TOML)")
+    p.add_argument("--scenario", default="configs/crawl_paper.toml", help="walking scenario (TOML)")
+    p.add_argument("--plant", choices=("model", "mujoco"), default="mujoco")
+    p.add_argument("--terrain", choices=("flat", "uneven", "steps", "step"), help="override the scenario's terrain")
+    p.add_argument("--duration", type=seconds, help="override the scenario's duration (s)")
+    p.add_argument("--seed", type=seed, help="override the scenario's seed (terrain, initial errors)")
+    p.add_argument("-o", "--output", default="build/sim", help="output folder (default: build/sim)")
+    p.add_argument("--no-plots", action="store_true")
+    p.add_argument("--animate", action="store_true", help="MuJoCo plant: also write walk.gif (off-screen OSMesa)")
+    p.add_argument("--fps", type=seconds, default=10.0, help="animation frames per simulated second (default 10)")
+    p.add_argument("-q", "--quiet", action="store_true")
+    p.set_defaults(func=cmd_simulate)
+
+
+def cmd_simulate(args) -> int:
     if args.animate:
         os.environ.setdefault("MUJOCO_GL", "osmesa")   # off-screen rendering; must be set before mujoco loads
-    from .description import DescriptionError, load_robot
-    from .description.scenario import check_scenario, load_scenario
-    from .simulate import simulate
-    from .simulate.metrics import check_targets, format_summary
-    from .simulate.output import write_run
-    from .simulate.setup import PlanError
+    from ..description import DescriptionError, load_robot
+    from ..description.scenario import check_scenario, load_scenario
+    from ..simulate import simulate
+    from ..simulate.metrics import check_targets, format_summary
+    from ..simulate.output import write_run
+    from ..simulate.setup import PlanError
     say = progress(args.quiet)
     robot = load_robot(args.config)
     scenario = load_scenario(args.scenario).with_overrides(terrain=args.terrain, duration=args.duration, seed=args.seed)
     check_scenario(scenario)
     out = Path(args.output)
     if out.exists() and not out.is_dir():
-        from .emit.writer import OutputFolderError
+        from ..emit.writer import OutputFolderError
         raise OutputFolderError(f"-o {out} is a file; pass a folder for the run's log, summary and plots")
     before = set(os.listdir(out)) if out.is_dir() else None
     try:

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .urdf_legs import LegChain, LegLayout
+from .legs import LegChain, LegLayout
 
 # Axes closer than this to parallel (sin of the angle) are parallel: the geometry then moves by at most
 # _LINE * reach, far inside verify's 1e-9 (1e-9 here left 2e-9 errors and a model that failed its own checks).

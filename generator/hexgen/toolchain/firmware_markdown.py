@@ -1,4 +1,4 @@
-"""docs/firmware.md from a firmware report (hexgen.build.firmware.report): tables a person reads."""
+"""docs/firmware.md from a firmware report (hexgen.toolchain.firmware.report): tables a person reads."""
 
 from __future__ import annotations
 

@@ -10,6 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .common import write_file_atomically
+
 MAX_CONDITION = 1e3       # of the observation matrix, columns scaled: above it the fit is refused
 MIN_SAMPLES = 500        # fewer cannot be filtered, split and fitted
 MAX_REL_STD = 20.0        # % : a base parameter with a larger relative standard deviation is reported
@@ -17,6 +19,7 @@ MAX_REL_STD = 20.0        # % : a base parameter with a larger relative standard
 MAX_HELDOUT = 0.10        # least squares held-out error above this: the model does not explain the log
 CONSISTENT_SLACK = 0.005  # the consistent fit may be worse than least squares by 2x + this, no more
 MASS_FACTOR = 3.0         # identified link masses beyond x3 or /3 of the prior's are refused
+FRICTION_HINT = 0.02      # held-out error above which a description without friction gets the hint to add it
 
 
 def register(sub) -> None:
@@ -57,9 +60,9 @@ def _say(quiet):
 
 
 def cmd_identify(args) -> int:
-    from .build.model import build_model
-    from .description import DescriptionError, load_robot
-    from .emit.writer import refuse_overwriting_inputs
+    from ..toolchain.model import build_model
+    from ..description import DescriptionError, load_robot
+    from ..emit.writer import refuse_overwriting_inputs
     say = _say(args.quiet)
     refuse_overwriting_inputs(args.output, {"prior description": args.config, "log": args.log})
     robot = load_robot(args.config)
@@ -75,7 +78,7 @@ def cmd_identify(args) -> int:
 
 
 def _checked_log(robot, args):
-    from .identify.log import LogError, read_log
+    from ..identify.log import LogError, read_log
     log = read_log(args.log, robot, args.torque_constant)
     if len(log.t) < MIN_SAMPLES:
         raise LogError(args.log, "t", f"only {len(log.t)} samples", f"log at least {MIN_SAMPLES} (a few seconds of "
@@ -91,8 +94,8 @@ def _checked_log(robot, args):
 
 
 def _plan(robot, lib, args, say) -> int:
-    from .description import DescriptionError
-    from .identify.excitation import LIMIT_MARGIN, plan_excitation
+    from ..description import DescriptionError
+    from ..identify.excitation import LIMIT_MARGIN, plan_excitation
     for model in robot.leg_models:
         for jt in model.joints:
             if jt.upper.radians - jt.lower.radians < 4 * LIMIT_MARGIN:
@@ -134,7 +137,7 @@ def _plan(robot, lib, args, say) -> int:
 
 
 def _save_npz(path: Path, arrays: dict) -> None:
-    from .emit.writer import OutputFolderError
+    from ..emit.writer import OutputFolderError
     if path.is_dir() or not path.parent.is_dir():
         raise OutputFolderError(f"-o {path}: pass a file name in an existing folder")
     with tempfile.NamedTemporaryFile(dir=path.parent, prefix=f".{path.name}.", suffix=".npz", delete=False) as fh:
@@ -143,13 +146,12 @@ def _save_npz(path: Path, arrays: dict) -> None:
 
 
 def _identify(robot, lib, log, args, say) -> int:
-    from .description import DescriptionError
-    from .identify.consistency import consistent_fit
-    from .identify.log import LogError
-    from .identify.solve import filtered_states, fit_model, least_excited, prediction_error
-    from .identify.write import check_round_trip, link_values, updated_text
-    from .symbolic.base_parameters import base_parameters
-    from .cli import write_file_atomically
+    from ..description import DescriptionError
+    from ..identify.consistency import consistent_fit
+    from ..identify.log import LogError
+    from ..identify.solve import filtered_states, fit_model, least_excited, prediction_error
+    from ..identify.write import check_round_trip, link_values, updated_text
+    from ..symbolic.base_parameters import base_parameters
     g = np.array([0.0, 0.0, -float(robot.gravity)])
     states = filtered_states(log, args.cutoff)
     say(f"{len(log.t)} samples at {log.rate:.0f} Hz, low-pass {states[5]:.1f} Hz (zero phase), {len(states[0])} rows kept")
@@ -175,6 +177,11 @@ def _identify(robot, lib, log, args, say) -> int:
         err = {"prior": prediction_error(fit, fit.prior), "least squares": prediction_error(fit, fit.ols),
                "consistent": prediction_error(fit, pi_c)}
         _refuse_implausible(args.log, model, fit, err, identified[model.name])
+        if not model.has_friction and err["least squares"] > FRICTION_HINT:
+            print(f"hexgen identify: warning: leg model {model.name} predicts the held-out torques to "
+                  f"{100 * err['least squares']:.1f} % and its description has no joint friction, so none is fitted: "
+                  "if the joints have friction, add viscous_friction and coulomb_friction to them (any value) and "
+                  "identify again", file=sys.stderr)
         report.append((model, fit, pi_c, err))
     digest = hashlib.sha256(Path(args.log).read_bytes()).hexdigest()[:16]
     comment = [f"Inertial parameters identified by `hexgen identify` from {Path(args.log).name} (sha256 {digest}...),",
@@ -199,40 +206,52 @@ def _identify(robot, lib, log, args, say) -> int:
     return 0
 
 
-def _likely_cause(fit) -> str:
+def _likely_cause(fit, model) -> str:
     """What a log that no physical robot explains most likely got wrong: the log's torques against the prior
-    model's on the held-out samples, as one factor (-1: sign flipped, 1000: mN*m, ...)."""
+    model's on the held-out samples, as one factor (-1: sign flipped, 1000: mN*m, ...); without such a factor,
+    friction the description does not model, where it models none (the commonest reason on a real bench)."""
+    generic = _torque_factor_cause(fit)
+    if generic is not None:
+        return generic
+    if not model.has_friction:
+        return ("the description models no joint friction: if the joints have some, add viscous_friction and "
+                "coulomb_friction to them (any values) and identify again; else check the torque columns' joint "
+                "order, units (N*m) and signs against the description")
+    return "check the joint order of the torque columns, their units (N*m) and signs against the description"
+
+
+def _torque_factor_cause(fit) -> str | None:
     pred, y = fit.holdout_W @ fit.prior, fit.holdout_y
     factor = float(pred @ y / max(float(pred @ pred), 1e-300))
     alike = abs(float(np.corrcoef(pred, y)[0, 1])) > 0.8 if np.std(pred) > 0 and np.std(y) > 0 else False
-    if not alike:
+    if not alike and abs(float(np.corrcoef(pred, y)[0, 1])) < 0.2:
         return ("the torques do not follow the prior model's at all: check that tau holds the joint torques (not noise, "
                 "not another log's), in the description's joint order")
-    if factor < -0.3:
+    if alike and factor < -0.3:
         return f"the torques are about {factor:.2g} x the prior model's: their sign is flipped"
     for scale, unit in ((1e3, "mN*m"), (1e-3, "kN*m"), (1e6, "uN*m")):
-        if 0.3 * scale <= abs(factor) <= 3 * scale:
+        if alike and 0.3 * scale <= abs(factor) <= 3 * scale:
             return f"the torques are about {factor:.3g} x the prior model's: are they in {unit}? (tau must be in N*m)"
-    return "check the joint order of the torque columns, their units (N*m) and signs against the description"
+    return None
 
 
 def _refuse_implausible(log_path, model, fit, err, links) -> None:
     """A fit no rigid robot explains is refused, not written (issue 29: sign-flipped, mN*m, swapped-column
     and pure-noise logs were identified with exit 0)."""
-    from .identify.log import LogError
+    from ..identify.log import LogError
     where = f"leg model {model.name}"
     if err["least squares"] > MAX_HELDOUT:
         raise LogError(log_path, "tau", f"the rigid-body model of {where} predicts the held-out torques only to "
-                       f"{100 * err['least squares']:.1f} % RMS of their range (a bench log: <= 2 %)", _likely_cause(fit))
+                       f"{100 * err['least squares']:.1f} % RMS of their range (a bench log: <= 2 %)", _likely_cause(fit, model))
     if err["consistent"] > 2 * err["least squares"] + CONSISTENT_SLACK:
         raise LogError(log_path, "tau", f"no physically consistent parameters of {where} fit the log: "
                        f"{100 * err['consistent']:.2f} % held-out error against the unconstrained fit's "
-                       f"{100 * err['least squares']:.2f} %", _likely_cause(fit))
+                       f"{100 * err['least squares']:.2f} %", _likely_cause(fit, model))
     for k, (jt, value) in enumerate(zip(model.joints, links)):
         ratio = value["mass"] / float(jt.link.mass)
         if not 1 / MASS_FACTOR <= ratio <= MASS_FACTOR:
             raise LogError(log_path, "tau", f"link {k + 1} of {where} comes out at {value['mass']:.4g} kg, {ratio:.3g} x "
-                           f"the prior's {float(jt.link.mass):.4g} kg", _likely_cause(fit))
+                           f"the prior's {float(jt.link.mass):.4g} kg", _likely_cause(fit, model))
 
 
 def _print_report(robot, report) -> None:

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import DescriptionError
+from ..errors import DescriptionError
 
 MOVING = ("revolute", "continuous")
 
@@ -171,7 +171,7 @@ def _link(path: Path, link) -> UrdfLink:
 
 
 def _check_inertia(path: Path, field: str, inertial: UrdfInertial):
-    """Positive semi-definite. The triangle inequality is checked on the lumped bodies (urdf_legs): real
+    """Positive semi-definite. The triangle inequality is checked on the lumped bodies (legs.py): real
     URDFs carry placeholder links (1e-6 kg, one moment) that are only meaningful merged into a body."""
     eig = np.linalg.eigvalsh(inertial.inertia)
     scale = max(float(np.abs(eig).max()), 1e-300)

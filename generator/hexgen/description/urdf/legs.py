@@ -16,8 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import DescriptionError
-from .urdf_read import MOVING, UrdfJoint, UrdfRobot, rotation_about
+from ..errors import DescriptionError
+from .read import MOVING, UrdfJoint, UrdfRobot, rotation_about
 
 _FOOT_WORDS = ("foot", "toe", "tip", "contact")
 

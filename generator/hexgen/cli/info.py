@@ -12,8 +12,8 @@ def register(sub) -> None:
 
 
 def cmd_info(args) -> int:
-    from .description import load_robot
-    from .symbolic.ik import supports_analytic_ik
+    from ..description import load_robot
+    from ..symbolic.ik import supports_analytic_ik
     robot = load_robot(args.config)
     print(f"{robot.name}: {robot.num_legs} legs x {robot.leg_dof} revolute joints, body {float(robot.body.mass)} kg, "
           f"mu = {float(robot.friction)}")
@@ -26,7 +26,7 @@ def cmd_info(args) -> int:
         why = supports_analytic_ik(m)
         print(f"  model {m.name}: joints {', '.join(j.name for j in m.joints)}; analytic IK: {'yes' if why is None else 'no (' + why + ')'}")
         if args.base_parameters:
-            from .symbolic.base_parameters import base_parameters
+            from ..symbolic.base_parameters import base_parameters
             base = base_parameters(m)
             print(f"    {len(base.base)} base parameters of {len(base.standard)} standard ones (fixed body; "
                   "Khalil & Bennis grouping, docs/identification.md):")
@@ -40,7 +40,7 @@ def cmd_info(args) -> int:
 def _print_robot_base_parameters(robot) -> None:
     """The full robot's (floating base, joint torques + base wrench): the platform's and the first leg's;
     the other legs' have the same form with their own names."""
-    from .symbolic.robot_regressor import robot_base_parameters
+    from ..symbolic.robot_regressor import robot_base_parameters
     base = robot_base_parameters(robot)
     first = robot.legs[0].name
     print(f"  full robot: {len(base.base)} base parameters of {len(base.standard)} standard ones (floating base, "

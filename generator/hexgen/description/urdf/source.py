@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .model import Leg, UrdfLeg, UrdfSource
+from ..model import Leg, UrdfLeg, UrdfSource
 
 INERTIALS = ("urdf", "identified")   # whose inertial parameters the legs have (verify compares accordingly)
 
