@@ -79,7 +79,7 @@ def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, p
     robot_regressor: also the full robot's base regressor (hx_robot_regressor; for identifying the trunk):
     a kernel of thousands of operations (3339 on the hexapod) that quintuples hx_kernels.c's compile time,
     so only on request (hexgen generate --robot-regressor).
-    grouped: derive the dynamics kernels from the base parameters (symbolic/inertias.py: the same
+    grouped: derive the dynamics kernels from the base parameters (symbolic/base_inertias.py: the same
     results from fewer operations); False derives them from the description's standard parameters
     (hexgen generate --standard-parameters: the textbook model, for comparison).
     """

@@ -30,7 +30,7 @@ from .robot_regressor import robot_base_parameters, robot_regressor_columns
 
 def leg_model_functions(model: LegModel, inertias=None) -> list[SymbolicFunction]:
     """Derive every per-leg kernel of one leg model (mount frame). inertias: the links' parameters the
-    dynamics are derived from (symbolic/inertias.py; the description's standard ones by default)."""
+    dynamics are derived from (symbolic/inertias.py, symbolic/base_inertias.py; the description's standard ones by default)."""
     t0 = time.perf_counter()
     n = model.dof
     cq, sq, qd, qdd, tau = vec("cq", n), vec("sq", n), vec("qd", n), vec("qdd", n), vec("tau", n)

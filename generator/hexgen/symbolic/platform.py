@@ -29,7 +29,7 @@ def robot_inverse_dynamics(prog: Program, robot: Robot, cq, sq, qd, qdd, f, g, o
     """cq, sq: per-leg cosines and sines of the joint angles; qd, qdd: per-leg joint symbols;
     f: per-leg 3-vectors (body frame). Returns (tau list, W).
 
-    inertias: (platform, per-leg links) as symbolic/inertias.py's robot_base_inertias gives them (the
+    inertias: (platform, per-leg links) as symbolic/base_inertias.py's robot_base_inertias gives them (the
     same tau and W from fewer terms); the description's standard parameters by default."""
     if inertias is None:
         inertias = (standard_platform(robot), [None] * robot.num_legs)
