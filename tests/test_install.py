@@ -88,8 +88,10 @@ def test_every_command_runs_from_the_installed_wheel(installed, bench, tmp_path)
     _, _, bench_folder = bench
     run("identify", str(bench_folder / "prior.toml"), str(bench_folder / "bench.npz"), "-o", "identified.toml", "-q")
     assert "identified by `hexgen identify`" in (tmp_path / "identified.toml").read_text()
+    # the default walk as it is (15 s simulated): --duration 1 squeezes both crawl cycles into 1 s, and the
+    # fallback periods of the mid-walk phase change (78 at t = 7.5 s of the 15 s walk, 0.5 %) are then 7 %
     out = run("simulate", str(CONFIGS / "hexapod_paper.toml"), "--scenario", str(CONFIGS / "crawl_paper.toml"),
-              "--duration", "1", "-o", "sim", "-q")
+              "-o", "sim", "-q")
     assert "outcome: completed" in out, out
     assert (tmp_path / "sim" / "summary.json").exists() and list((tmp_path / "sim").glob("*.png"))
 
