@@ -248,6 +248,8 @@ def _refuse_implausible(log_path, model, fit, err, links) -> None:
                        f"{100 * err['consistent']:.2f} % held-out error against the unconstrained fit's "
                        f"{100 * err['least squares']:.2f} %", _likely_cause(fit, model))
     for k, (jt, value) in enumerate(zip(model.joints, links)):
+        if not float(jt.link.mass) > 0:   # no prior to compare with
+            continue
         ratio = value["mass"] / float(jt.link.mass)
         if not 1 / MASS_FACTOR <= ratio <= MASS_FACTOR:
             raise LogError(log_path, "tau", f"link {k + 1} of {where} comes out at {value['mass']:.4g} kg, {ratio:.3g} x "
