@@ -25,6 +25,10 @@ from .legs import LegChain, LegLayout
 _LINE = 1e-11
 # Axes tilted more than _LINE but with their common normal farther than this many leg sizes away cannot be
 # written as MDH rows with numbers a double keeps exact (a knee's rpy rounded to 4 decimals: 54 km away).
+# Why no choice of frames helps: a row's Rx(alpha) turns about x', which must be z_k x z_k+1; its translation
+# b z_k + d x' + r z_k+1 can reach axis k+1's offset across the plane of the two axes only through
+# r sin(alpha), so r (and b) grow as offset / alpha. Exact import of such legs needs another parameter
+# (Hayati's rotation about y, or a constant transform before the joint): not in hexgen's rows yet.
 FAR_NORMAL = 100.0
 
 
