@@ -37,17 +37,15 @@ def stripped_urdf(robot: Robot):
     return root
 
 
-def lump_fixed_links(robot: Robot, root) -> list[str]:
+def lump_fixed_links(robot: Robot, root) -> None:
     """Move every fixed-joint link's inertial into the body it is fixed to (the same rigid bodies, exactly:
     what MuJoCo's ``fusestatic`` would build, what hexgen's import and Pinocchio build). MuJoCo checks each
     link's inertia before it fuses: the placeholder links of real URDFs (Go1's, B1's, ANYmal B's and HyQ's
     1e-6 kg base with a singular inertia, ANYmal C's cameras that break the triangle inequality) would make it
-    refuse the whole robot, although the bodies they belong to are physical. Returns the links MuJoCo would
-    have refused, for the one line the plant prints."""
+    refuse the whole robot, although the bodies they belong to are physical."""
     from ..description.urdf.legs import fixed_joint_bodies
     from ..description.urdf.read import read_urdf
     body_of, bodies = fixed_joint_bodies(read_urdf(robot.urdf.file))
-    refused = [link.get("name") for link in root.findall("link") if _refused_by_mujoco(link)]
     for link in root.findall("link"):
         name = link.get("name")
         body = bodies.get(name)
@@ -59,7 +57,6 @@ def lump_fixed_links(robot: Robot, root) -> list[str]:
                 link.remove(el)
             if body.mass > 0:
                 link.append(_inertial_element(body))
-    return refused
 
 
 def _inertial_element(body):
@@ -71,17 +68,6 @@ def _inertial_element(body):
     etree.SubElement(el, "inertia", ixx=repr(float(i[0, 0])), iyy=repr(float(i[1, 1])), izz=repr(float(i[2, 2])),
                      ixy=repr(float(i[0, 1])), ixz=repr(float(i[0, 2])), iyz=repr(float(i[1, 2])))
     return el
-
-
-def _refused_by_mujoco(link) -> bool:
-    """A link whose own inertia MuJoCo's URDF compiler refuses: a mass with a principal moment <= 0, or
-    principal moments that break the triangle inequality."""
-    mass, inertia = link.find("inertial/mass"), link.find("inertial/inertia")
-    if mass is None or inertia is None or float(mass.get("value", 0)) <= 0:
-        return False
-    g = lambda k: float(inertia.get(k, 0))   # noqa: E731
-    eig = np.linalg.eigvalsh([[g("ixx"), g("ixy"), g("ixz")], [g("ixy"), g("iyy"), g("iyz")], [g("ixz"), g("iyz"), g("izz")]])
-    return bool(eig.min() <= 0 or eig.max() > eig.sum() - eig.max())
 
 
 def urdf_spec(robot: Robot, root, foot_radius: float | None = None):

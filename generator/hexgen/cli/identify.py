@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import hashlib
 import sys
 import tempfile
@@ -223,8 +224,9 @@ def _likely_cause(fit, model) -> str:
 def _torque_factor_cause(fit) -> str | None:
     pred, y = fit.holdout_W @ fit.prior, fit.holdout_y
     factor = float(pred @ y / max(float(pred @ pred), 1e-300))
-    alike = abs(float(np.corrcoef(pred, y)[0, 1])) > 0.8 if np.std(pred) > 0 and np.std(y) > 0 else False
-    if not alike and abs(float(np.corrcoef(pred, y)[0, 1])) < 0.2:
+    r = abs(float(np.corrcoef(pred, y)[0, 1])) if np.std(pred) > 0 and np.std(y) > 0 else math.nan   # nan: no spread to correlate, neither alike nor unrelated
+    alike = r > 0.8
+    if r < 0.2:
         return ("the torques do not follow the prior model's at all: check that tau holds the joint torques (not noise, "
                 "not another log's), in the description's joint order")
     if alike and factor < -0.3:
