@@ -2,7 +2,7 @@
 
     .venv/bin/python benchmarks/mpc_qp_bench.py [--qps 200] [--runs 3]
 
-QPs: A1's single-rigid-body model (imported from example-robot-data's URDF, hexgen.mpc.centroidal), a trot
+QPs: A1's single-rigid-body model (imported from example-robot-data's URDF, hexgen.emit.centroidal), a trot
 at 1 m/s re-planned every 30 ms over a horizon of 10 x 30 ms (diagonal pairs, 150 ms stance), the state
 0-2 cm / 0-0.05 rad off the reference, stance feet fixed in the world where a Raibert step put them:
 60 unknowns, 120 inequality rows each (hexgen.mpc.horizon.horizon_qp). Contenders, interleaved per QP in a
@@ -32,7 +32,7 @@ sys.path.insert(0, str(ROOT / "generator"))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 warnings.filterwarnings("ignore")
 
-from hexgen.mpc.centroidal import centroidal_model  # noqa: E402
+from hexgen.emit.centroidal import centroidal_model  # noqa: E402
 from hexgen.mpc.horizon import Command, horizon_qp, reference_trajectory  # noqa: E402
 from results_file import merge  # noqa: E402
 

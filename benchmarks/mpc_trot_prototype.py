@@ -27,7 +27,7 @@ sys.path.insert(0, str(ROOT / "generator"))
 
 from hexgen.cli import main as hexgen_main  # noqa: E402
 from hexgen.description import load_robot  # noqa: E402
-from hexgen.mpc.centroidal import centroidal_model, stand_angles  # noqa: E402
+from hexgen.emit.centroidal import centroidal_model, stand_angles  # noqa: E402
 from hexgen.mpc.gait import quadruped_gait, raibert_foothold, swing_point  # noqa: E402
 from hexgen.mpc.horizon import Command, horizon_qp, reference_trajectory  # noqa: E402
 from hexgen.simulate.plant_urdf import make_mujoco_plant  # noqa: E402

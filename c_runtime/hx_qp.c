@@ -27,7 +27,7 @@ static hx_real ineq_slack(const hx_qp_problem *p, int i, const hx_real *x) {
 }
 
 /* hx_qp_impl.h: the most violated inequality not yet active at x, or -1 (one copy, used by both files). */
-int hx_qp_most_violated(const hx_qp_problem *p, const hx_qp_work *w, const hx_real *x) {
+int hx_qp_most_violated(const hx_qp_problem *p, const hx_qp_space *w, const hx_real *x) {
   hx_real worst = -p->tol;
   int k, pick = -1;
   for (k = 0; k < p->mi; ++k) {
@@ -44,7 +44,7 @@ int hx_qp_most_violated(const hx_qp_problem *p, const hx_qp_work *w, const hx_re
 
 /* Normal (into w->np), right-hand side and slack of constraint k entered with `sign`; returns the
  * first column of a compact row (its normal has three non-zeros there), or -1 for a dense one. */
-static int normal_of(const hx_qp_problem *p, hx_qp_work *w, int k, int sign, const hx_real *x, hx_real *b, hx_real *s) {
+static int normal_of(const hx_qp_problem *p, const hx_qp_space *w, int k, int sign, const hx_real *x, hx_real *b, hx_real *s) {
   const hx_real sg = sign > 0 ? (hx_real)1 : (hx_real)-1;
   int i, col = -1;
   if (k < p->me || p->C3 == NULL) {
@@ -72,7 +72,7 @@ static void rotate_columns(hx_real *J, int n, int a, int b, hx_real c, hx_real s
 }
 
 /* Factor H = L L^T and set J = L^-T (J = I when H is NULL). Returns 0, or -1 if H is not positive definite. */
-static int init_factor(const hx_qp_problem *p, hx_qp_work *w) {
+static int init_factor(const hx_qp_problem *p, const hx_qp_space *w) {
   int n = p->n, i, j, k;
   hx_real *L = w->R; /* R is free until the first constraint enters */
   if (p->H == NULL) {
@@ -103,7 +103,7 @@ static int init_factor(const hx_qp_problem *p, hx_qp_work *w) {
 }
 
 /* d = J^T np (using only rows col..col+2 for a compact normal), z = J[:, q:] d[q:], r = R[:q,:q]^-1 d[:q]. */
-static void directions(const hx_qp_problem *p, hx_qp_work *w, int q, int col) {
+static void directions(const hx_qp_problem *p, const hx_qp_space *w, int q, int col) {
   int n = p->n, i, k;
   if (col >= 0) {
     const hx_real *j0 = w->J + col * n, *j1 = j0 + n, *j2 = j1 + n;
@@ -129,7 +129,7 @@ static void directions(const hx_qp_problem *p, hx_qp_work *w, int q, int col) {
 }
 
 /* Append the constraint whose d = J^T n is in w->dv as active number q. */
-static void add_active(const hx_qp_problem *p, hx_qp_work *w, int q) {
+static void add_active(const hx_qp_problem *p, const hx_qp_space *w, int q) {
   int n = p->n, j, i;
   for (j = n - 1; j > q; --j) {
     hx_real a = w->dv[j - 1], b = w->dv[j], h;
@@ -143,7 +143,7 @@ static void add_active(const hx_qp_problem *p, hx_qp_work *w, int q) {
 }
 
 /* Remove active number l of q; restores R to upper-triangular form with Givens rotations. */
-static void drop_active(const hx_qp_problem *p, hx_qp_work *w, int l, int q) {
+static void drop_active(const hx_qp_problem *p, const hx_qp_space *w, int l, int q) {
   int n = p->n, i, j, k;
   for (j = l; j < q - 1; ++j) {
     for (i = 0; i <= j + 1; ++i) w->R[i * n + j] = w->R[i * n + j + 1];
@@ -167,7 +167,7 @@ static void drop_active(const hx_qp_problem *p, hx_qp_work *w, int l, int q) {
 }
 
 /* v[k:] = H_k v[k:] for the k-th Householder reflection I - beta v v^T of the equality block. */
-static void reflect(const hx_qp_work *w, int n, int k, hx_real *v, int stride) {
+static void reflect(const hx_qp_space *w, int n, int k, hx_real *v, int stride) {
   hx_real s = 0;
   int i;
   for (i = k; i < n; ++i) s += w->V[i * 6 + k] * v[i * stride];
@@ -181,7 +181,7 @@ static void reflect(const hx_qp_work *w, int n, int k, hx_real *v, int stride) {
  * with x0 = -c, multipliers u = R^-1 R^-T (e - E x0). J itself is formed only if needed (form_q).
  * Returns 0, or -1 when the equalities are linearly dependent (the caller takes the general path).
  */
-static int equality_block(const hx_qp_problem *p, hx_qp_work *w, hx_real *x) {
+static int equality_block(const hx_qp_problem *p, const hx_qp_space *w, hx_real *x) {
   int n = p->n, me = p->me, i, j, k;
   hx_real *A = w->V, wv[6];
   for (i = 0; i < n; ++i) {
@@ -236,7 +236,7 @@ static int equality_block(const hx_qp_problem *p, hx_qp_work *w, hx_real *x) {
  * Householder block when no inequality turns out to be violated (the common case of the force
  * distribution). Returns 0, or -1 if E E^T is not positive definite (dependent equalities).
  */
-static int equality_normal_point(const hx_qp_problem *p, hx_qp_work *w, hx_real *x) {
+static int equality_normal_point(const hx_qp_problem *p, const hx_qp_space *w, hx_real *x) {
   int n = p->n, me = p->me, i, j, k;
   hx_real G[36], L[36], rhs[6];
   for (i = 0; i < n; ++i) x[i] = p->c ? -p->c[i] : 0;
@@ -275,7 +275,7 @@ static int equality_normal_point(const hx_qp_problem *p, hx_qp_work *w, hx_real 
 
 /* J = Q = H_0 H_1 ... H_{me-1} by backward accumulation: Q <- H_k Q for k = me-1 .. 0. Before H_k
  * is applied, Q is still the identity outside rows and columns k+1.., so H_k touches columns k.. only. */
-static void form_q(const hx_qp_problem *p, hx_qp_work *w) {
+static void form_q(const hx_qp_problem *p, const hx_qp_space *w) {
   int n = p->n, i, j, k;
   for (i = 0; i < n * n; ++i) w->J[i] = 0;
   for (i = 0; i < n; ++i) w->J[i * n + i] = 1;
@@ -295,7 +295,7 @@ static void form_q(const hx_qp_problem *p, hx_qp_work *w) {
  * round-off (HX_QP_DEGENERATE of the largest), or -1; x and u are left as they were when the fresh
  * ones are not finite. w->np, w->z and w->dv are free here.
  */
-static int settle(const hx_qp_problem *p, hx_qp_work *w, int q, hx_real *x) {
+static int settle(const hx_qp_problem *p, const hx_qp_space *w, int q, hx_real *x) {
   int n = p->n, i, k, worst = -1;
   hx_real *y = w->z, *g = w->np, big = 0, most = 0;
   for (k = 0; k < n; ++k) {
@@ -341,10 +341,15 @@ static int settle(const hx_qp_problem *p, hx_qp_work *w, int q, hx_real *x) {
 
 unsigned long hx_qp_work_bytes(void) { return (unsigned long)sizeof(hx_qp_work); }
 
-int hx_qp_solve(const hx_qp_problem *p, hx_qp_work *w, hx_real *x, hx_real *y, int *iterations) {
+int hx_qp_solve(const hx_qp_problem *p, hx_qp_work *work, hx_real *x, hx_real *y, int *iterations) {
+  const hx_qp_space space = hx_qp_space_of(work);
+  return hx_qp_solve_in(p, &space, x, y, iterations);
+}
+
+int hx_qp_solve_in(const hx_qp_problem *p, const hx_qp_space *w, hx_real *x, hx_real *y, int *iterations) {
   int n = p->n, m = p->me + p->mi, q = 0, iter = 0, settled = 0, i, k;
   *iterations = 0;
-  if (n <= 0 || n > HX_QP_MAX_N || p->me < 0 || p->mi < 0 || m > HX_QP_MAX_M || (p->H == NULL && p->me > 6)) {
+  if (n <= 0 || n > w->n_max || p->me < 0 || p->mi < 0 || m > w->m_max || (p->H == NULL && p->me > 6)) {
     return HX_QP_BAD_SIZE;
   }
   for (i = 0; i < m; ++i) {

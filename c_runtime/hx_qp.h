@@ -59,6 +59,19 @@ typedef struct {
 } hx_qp_work;
 
 /*
+ * The same arrays as pointers, for problems larger than the force distribution's: each at least as long
+ * as hx_qp_work's with n_max and m_max in place of HX_QP_MAX_N and HX_QP_MAX_M (J and R n_max * n_max;
+ * u, dv, z, r, np, active, sign n_max; V 6 * n_max; beta 6; added m_max). The MPC's horizon QP
+ * (hx_mpc.h) solves in its own workspace through hx_qp_solve_in.
+ */
+typedef struct {
+  hx_real *J, *R, *u, *dv, *z, *r, *np, *V, *beta;
+  int *active, *sign;
+  unsigned char *added;
+  int n_max, m_max;
+} hx_qp_space;
+
+/*
  * Solve. On HX_QP_OK, x[n] is the minimiser and y[me + mi] the multipliers (E x = e rows first;
  * y >= 0 for the inequalities, zero for the inactive ones). *iterations counts add/drop steps.
  * On any other status x holds the last iterate (finite) and y the last multipliers.
@@ -67,6 +80,9 @@ typedef struct {
 unsigned long hx_qp_work_bytes(void);
 
 int hx_qp_solve(const hx_qp_problem *p, hx_qp_work *w, hx_real *x, hx_real *y, int *iterations);
+
+/* hx_qp_solve in a caller's arrays (sizes s->n_max, s->m_max; HX_QP_BAD_SIZE beyond them). */
+int hx_qp_solve_in(const hx_qp_problem *p, const hx_qp_space *s, hx_real *x, hx_real *y, int *iterations);
 
 /*
  * Warm start for a sequence of similar problems (a controller's force distribution, period after

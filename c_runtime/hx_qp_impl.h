@@ -32,6 +32,26 @@ static inline hx_real dot(const hx_real *a, const hx_real *b, int n) {
 
 /* The most violated inequality not yet active at x (index me..), or -1 when every one holds within tol
  * (hx_qp.c; one copy for both files: the flash budget of the firmware targets counts every byte). */
-int hx_qp_most_violated(const hx_qp_problem *p, const hx_qp_work *w, const hx_real *x);
+int hx_qp_most_violated(const hx_qp_problem *p, const hx_qp_space *w, const hx_real *x);
+
+/* The space of a fixed-size workspace (the force distribution's sizes). */
+static inline hx_qp_space hx_qp_space_of(hx_qp_work *w) {
+  hx_qp_space s;
+  s.J = w->J;
+  s.R = w->R;
+  s.u = w->u;
+  s.dv = w->dv;
+  s.z = w->z;
+  s.r = w->r;
+  s.np = w->np;
+  s.V = w->V;
+  s.beta = w->beta;
+  s.active = w->active;
+  s.sign = w->sign;
+  s.added = w->added;
+  s.n_max = HX_QP_MAX_N;
+  s.m_max = HX_QP_MAX_M;
+  return s;
+}
 
 #endif /* HX_QP_IMPL_H */

@@ -59,7 +59,7 @@ static void add_row(hx_real *x, const hx_qp_row *r, hx_real s, int n) {
  * formed from the rows' non-zeros only (a compact row has three), in w->R, which a cold solve
  * initialises afresh.
  */
-static int warm_point(const hx_qp_problem *p, hx_qp_work *w, const int *guess, int n_guess, hx_real *x, hx_real *y) {
+static int warm_point(const hx_qp_problem *p, const hx_qp_space *w, const int *guess, int n_guess, hx_real *x, hx_real *y) {
   const int n = p->n, me = p->me, m = me + n_guess;
   hx_real *L = w->R, *u = w->u;
   hx_qp_row rows[HX_QP_MAX_N];
@@ -122,7 +122,8 @@ int hx_qp_solve_warm(const hx_qp_problem *p, hx_qp_work *w, const int *guess, in
   int ok = 0, status;
   *warm = 0;
   if (guess != NULL && n_guess > 0 && p->me > 0 && p->n > 0 && p->n <= HX_QP_MAX_N && p->me + p->mi <= HX_QP_MAX_M) {
-    ok = warm_point(p, w, guess, n_guess, x, y);
+    const hx_qp_space space = hx_qp_space_of(w);
+    ok = warm_point(p, &space, guess, n_guess, x, y);
   }
   if (ok) {
     *warm = 1;

@@ -12,7 +12,7 @@ import pytest
 import scipy.linalg
 
 from hexgen.check.reference import RobotReference
-from hexgen.mpc.centroidal import centroidal_model, from_block, stand_angles
+from hexgen.emit.centroidal import centroidal_model, from_block, stand_angles
 from hexgen.mpc.dynamics import continuous, discrete, rot_z
 from hexgen.mpc.horizon import Command, horizon_qp, reference_trajectory
 
@@ -116,6 +116,52 @@ def _trot(N=10, half=5):
     return stance
 
 
+def _uncondensed_forces(model, x0, ref, stance, feet, dt, weights, force_weight, mu, f_min, f_max, sides=4):
+    """(N, L, 3): the optimum of the problem with every state an unknown and the dynamics as equalities
+    (rows written here, not hexgen.mpc.horizon's), swing forces fixed at 0, solved by clarabel at 1e-11."""
+    import qpsolvers
+    opts = {"tol_gap_abs": 1e-11, "tol_gap_rel": 1e-11, "tol_feas": 1e-11, "tol_ktratio": 1e-9}
+    N, L = stance.shape
+    nx, nu = 13 * N, 3 * L * N
+    P = np.zeros((nx + nu, nx + nu))
+    P[:nx, :nx] = np.diag(np.tile(weights, N))
+    P[nx:, nx:] = force_weight * np.eye(nu)
+    q = np.concatenate([-np.tile(weights, N) * ref.reshape(-1), np.zeros(nu)])
+    Aeq, beq = [], []
+    for k in range(N):
+        Ad, Bd = discrete(ref[k, 2], model.mass, model.inertia, feet[k], dt)   # every foot: swing columns unused
+        row = np.zeros((13, nx + nu))
+        row[:, 13 * k:13 * k + 13] = np.eye(13)
+        if k > 0:
+            row[:, 13 * (k - 1):13 * k] = -Ad
+        row[:, nx + 3 * L * k:nx + 3 * L * (k + 1)] = -Bd
+        Aeq.append(row)
+        beq.append(Ad @ x0 if k == 0 else np.zeros(13))
+        for i in range(L):
+            if not stance[k, i]:
+                r = np.zeros((3, nx + nu))
+                r[:, nx + 3 * L * k + 3 * i:nx + 3 * L * k + 3 * i + 3] = np.eye(3)
+                Aeq.append(r)
+                beq.append(np.zeros(3))
+    G, h = [], []
+    angles = 2 * np.pi * np.arange(sides) / sides
+    for k in range(N):
+        for i in range(L):
+            if stance[k, i]:
+                c = nx + 3 * L * k + 3 * i
+                for a in angles:                            # cos a fx + sin a fy <= mu cos(pi/k) fz
+                    r = np.zeros(nx + nu)
+                    r[c:c + 3] = [np.cos(a), np.sin(a), -mu * np.cos(np.pi / sides)]
+                    G.append(r), h.append(0.0)
+                for sign, bound in ((-1, -f_min), (1, f_max)):
+                    r = np.zeros(nx + nu)
+                    r[c + 2] = sign
+                    G.append(r), h.append(bound)
+    z = qpsolvers.solve_qp(P, q, np.array(G) if G else None, np.array(h) if h else None, np.vstack(Aeq),
+                           np.concatenate(beq), solver="clarabel", **opts)
+    return z[nx:].reshape(N, L, 3)
+
+
 def test_condensed_qp_equals_the_uncondensed_problem(quadruped_srb):
     """The condensed QP against the problem with every state an unknown and the dynamics as equalities,
     both solved by clarabel; and its prediction against a step-by-step rollout."""
@@ -130,44 +176,7 @@ def test_condensed_qp_equals_the_uncondensed_problem(quadruped_srb):
     qp = horizon_qp(model, x0, ref, stance, feet, dt, weights, 1e-6, mu, 5.0, 300.0)
     opts = {"tol_gap_abs": 1e-11, "tol_gap_rel": 1e-11, "tol_feas": 1e-11, "tol_ktratio": 1e-9}
     U = qpsolvers.solve_qp(qp.H, qp.g, -qp.C, -qp.d, solver="clarabel", **opts)
-    # uncondensed: z = (x_1 .. x_N, forces of all four feet at every step), swing forces fixed at 0
-    nx, nu = 13 * N, 12 * N
-    P = np.zeros((nx + nu, nx + nu))
-    P[:nx, :nx] = np.diag(np.tile(weights, N))
-    P[nx:, nx:] = 1e-6 * np.eye(nu)
-    q = np.concatenate([-np.tile(weights, N) * ref.reshape(-1), np.zeros(nu)])
-    Aeq, beq = [], []
-    for k in range(N):
-        Ad, Bd = discrete(ref[k, 2], model.mass, model.inertia, feet[k], dt)   # all four feet: columns of swing feet unused
-        row = np.zeros((13, nx + nu))
-        row[:, 13 * k:13 * k + 13] = np.eye(13)
-        if k > 0:
-            row[:, 13 * (k - 1):13 * k] = -Ad
-        row[:, nx + 12 * k:nx + 12 * k + 12] = -Bd
-        Aeq.append(row)
-        beq.append(Ad @ x0 if k == 0 else np.zeros(13))
-        for i in range(4):
-            if not stance[k, i]:
-                r = np.zeros((3, nx + nu))
-                r[:, nx + 12 * k + 3 * i:nx + 12 * k + 3 * i + 3] = np.eye(3)
-                Aeq.append(r)
-                beq.append(np.zeros(3))
-    G, h = [], []
-    angles = 2 * np.pi * np.arange(4) / 4
-    for k in range(N):
-        for i in range(4):
-            if stance[k, i]:
-                c = nx + 12 * k + 3 * i
-                for a in angles:                            # cos a fx + sin a fy <= mu cos(pi/4) fz
-                    r = np.zeros(nx + nu)
-                    r[c:c + 3] = [np.cos(a), np.sin(a), -mu * np.cos(np.pi / 4)]
-                    G.append(r), h.append(0.0)
-                for sign, bound in ((-1, -5.0), (1, 300.0)):
-                    r = np.zeros(nx + nu)
-                    r[c + 2] = sign
-                    G.append(r), h.append(bound)
-    z = qpsolvers.solve_qp(P, q, np.array(G), np.array(h), np.vstack(Aeq), np.concatenate(beq), solver="clarabel", **opts)
-    want = z[nx:].reshape(N, 4, 3)
+    want = _uncondensed_forces(model, x0, ref, stance, feet, dt, weights, 1e-6, mu, 5.0, 300.0)
     got = qp.forces(U, 4)
     assert np.abs(got - want).max() <= 1e-6 * np.abs(want).max(), np.abs(got - want).max()
     assert np.all(got[~stance] == 0)

@@ -14,6 +14,7 @@ from ..symbolic.ik import supports_analytic_ik
 from .bounds import free_input_exponent
 from .c_printer import is_polynomial, kernel_body, lanes_body, op_count
 from .casadi_bridge import to_casadi
+from .centroidal import centroidal_model
 from .render import KernelSpec, PortSpec, check_identifiers, render_files, template_context
 
 
@@ -109,6 +110,7 @@ def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, p
         if why:
             unsupported.append((model.name, why))
     robot_inertias = robot_base_inertias(robot) if grouped else None
+    stand_model = None
     for loaded in (True, False):
         what = "full-robot inverse dynamics" + ("" if loaded else ", unloaded feet")
         t0 = time.perf_counter()
@@ -117,6 +119,9 @@ def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, p
         t1 = time.perf_counter()
         progress(f"emitting {what}")
         kernels.append(_spec(rfn, f"hxk_{rfn.name}", None, precision))
+        if not loaded:
+            progress("evaluating the single-rigid-body model at the stand posture (for hx_mpc.c)")
+            stand_model = centroidal_model(robot, fn=to_casadi(rfn, "robot_inverse_dynamics_unloaded"))
         t2 = time.perf_counter()
         t_sym, t_emit = t_sym + t1 - t0, t_emit + t2 - t1
     robot_base = None
@@ -130,5 +135,6 @@ def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, p
         t_sym, t_emit = t_sym + t1 - t0, t_emit + time.perf_counter() - t1
     progress("rendering templates")
     files = render_files(template_context(robot, kernels, unsupported, real=precision, base_parameters=bases,
-                                          robot_base_parameters=robot_base, grouped=grouped))
+                                          robot_base_parameters=robot_base, grouped=grouped,
+                                          centroidal=stand_model))
     return GenerationResult(files, kernels, t_sym, t_emit)

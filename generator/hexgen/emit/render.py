@@ -40,6 +40,8 @@ OUTPUTS = {
     "hx_control.c": "hx_control.c.j2",
     "hx_regressor.h": "hx_regressor.h.j2",
     "hx_regressor.c": "hx_regressor.c.j2",
+    "hx_mpc.h": "hx_mpc.h.j2",
+    "hx_mpc.c": "hx_mpc.c.j2",
     "sources.mk": "sources.mk.j2",
     "REPORT.md": "REPORT.md.j2",
 }
@@ -122,7 +124,9 @@ def check_identifiers(robot: Robot) -> None:
 
 def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: list[tuple[str, str]],
                      real: str = "double", base_parameters: dict | None = None, robot_base_parameters=None,
-                     grouped: bool = True) -> dict:
+                     grouped: bool = True, centroidal=None) -> dict:
+    """centroidal: the single-rigid-body model at the stand posture (emit.centroidal.CentroidalModel) for
+    hx_mpc.c; None renders a unit placeholder (for contexts that do not emit the MPC)."""
     source = Path(robot.source)
     mounts = _mount_numeric(robot)
     model_index = {m.name: i for i, m in enumerate(robot.leg_models)}
@@ -171,10 +175,33 @@ def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: li
         "lanes_inverse_dynamics": next((k for k in kernels if k.kind == "inverse_dynamics_lanes"), None),
         "robot_kernel_unloaded": next(k for k in kernels if k.kind == "robot_inverse_dynamics_unloaded"),
         "unsupported_ik": unsupported_ik,
+        "mpc": _mpc_context(robot, centroidal, real),
         "real": real,
         "grouped": grouped,
         "real_epsilon": {"double": "2.220446049250313e-16", "float": "1.1920929e-07f"}[real],
     }
+
+
+def _mpc_context(robot: Robot, centroidal, real: str) -> dict:
+    """hx_mpc.c's constants: the stand posture's mass, centre of mass and composite inertia, and the size
+    of hx_mpc_workspace (hx_mpc.h's arrays at HX_MPC_MAX_STEPS = 10) for its doc."""
+    L, steps, sides = robot.num_legs, 10, 8
+    n, m = 3 * L * steps, (sides + 2) * L * steps
+    reals = 3 * n * n + 13 * steps * n + 14 * n + 5 * m + 13 * steps + 8
+    ints = 2 * L * steps + m + 2 * n + 4
+    size = reals * (8 if real == "double" else 4) + 4 * ints + m
+    if centroidal is None:
+        mass, com, inertia, doc = 1.0, [0.0] * 3, [1.0, 0, 0, 0, 1.0, 0, 0, 0, 1.0], "not derived (placeholder)"
+    else:
+        # round-off of the symbolic program's sums (1e-18-ish where the description is symmetric) printed as 0
+        mass = float(centroidal.mass)
+        com = [0.0 if abs(x) < 1e-12 else float(x) for x in centroidal.com]
+        big = float(abs(centroidal.inertia).max())
+        inertia = [0.0 if abs(x) < 1e-12 * big else float(x) for x in centroidal.inertia.reshape(-1)]
+        doc = (f"{mass:.6g} kg, CoM ({', '.join(f'{x:.4g}' for x in com)}) m from the platform CoG, inertia diagonal "
+               f"({', '.join(f'{inertia[k]:.4g}' for k in (0, 4, 8))}) kg*m^2")
+    return {"mass": c_literal(mass, real), "com": [c_literal(x, real) for x in com],
+            "inertia": [c_literal(x, real) for x in inertia], "doc": doc, "workspace_kib": round(size / 1024)}
 
 
 IK_SEEDS = 8
@@ -251,7 +278,9 @@ _WHAT = {
     "hx_control.h": "control step API (operational-space computed torque)",
     "hx_control.c": "control step: leg kinematics, Eq. 35-36, force distribution, torque limits",
     "hx_regressor.h": "base-parameter regressor API (identification)",
-    "hx_regressor.c": "base-parameter regressors: checks, frames, the description's base parameters", "sources.mk": "file list for c_runtime/Makefile", "REPORT.md": "report",
+    "hx_regressor.c": "base-parameter regressors: checks, frames, the description's base parameters",
+    "hx_mpc.h": "convex MPC on the single-rigid-body model (API, world frame)",
+    "hx_mpc.c": "convex MPC: the stand model, the condensed horizon QP, its solve and check", "sources.mk": "file list for c_runtime/Makefile", "REPORT.md": "report",
 }
 
 

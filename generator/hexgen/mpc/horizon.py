@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .centroidal import CentroidalModel
+from ..emit.centroidal import CentroidalModel
 from .dynamics import GRAVITY_STATE, STATE, discrete, rot_z
 
 

@@ -4,8 +4,8 @@
     p = model.leg_fk(0, q)                      # raises HexgenStatusError on a non-zero status
     status, (p,) = model.call("hx_leg_fk", 0, q) # raw status, no exception
 
-Layers: ``errors`` (the status exception) <- ``regressor`` and ``warm`` (call groups of hx_regressor.h and
-of the warm-started force distribution, mixed in) <- ``library`` (HexgenLibrary: loading, signatures, the
+Layers: ``errors`` (the status exception) <- ``regressor``, ``warm`` and ``mpc`` (call groups of hx_regressor.h,
+of the warm-started force distribution and of hx_mpc.h, mixed in) <- ``library`` (HexgenLibrary: loading, signatures, the
 leg, robot, force-distribution and control calls). Frames, units and signs are those of hexgen.h.
 """
 

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import HexgenStatusError
+from .mpc import MpcCalls
 from .regressor import RegressorCalls
 from .warm import WarmStartCalls
 
@@ -88,7 +89,7 @@ class ControlResult:
         self.fdp_iterations = int(out.fdp_iterations)
 
 
-class HexgenLibrary(RegressorCalls, WarmStartCalls):
+class HexgenLibrary(RegressorCalls, WarmStartCalls, MpcCalls):
     """One loaded build of a generated model."""
 
     def __init__(self, library: str | Path, manifest: str | Path):
@@ -97,6 +98,7 @@ class HexgenLibrary(RegressorCalls, WarmStartCalls):
         real = {"double": ctypes.c_double, "float": ctypes.c_float}[self.precision]
         self._dtype = np.float64 if self.precision == "double" else np.float32
         self._ptr = ctypes.POINTER(real)
+        self._real = real
         self.num_legs: int = info["num_legs"]
         self.leg_dof: int = info["leg_dof"]
         self.leg_names: list[str] = info["legs"]
@@ -136,6 +138,7 @@ class HexgenLibrary(RegressorCalls, WarmStartCalls):
         self._lib.hx_control_workspace_bytes.restype = ctypes.c_ulong
         self._control_work = ctypes.create_string_buffer(self._lib.hx_control_workspace_bytes())
         self._lib.hx_control_step.restype = ctypes.c_int
+        self._register_mpc(real)
         for name, (has_leg, ins, outs) in self._signatures.items():
             fn = getattr(self._lib, name)
             fn.restype = ctypes.c_int

@@ -1,4 +1,5 @@
-"""The whole robot as one rigid body at a fixed posture: what the convex MPC plans on.
+"""The whole robot as one rigid body at a fixed posture: what the convex MPC plans on (emitted into
+hx_mpc.c as hx_mpc_stand_model at the description's stand posture; hexgen.mpc plans on it at any posture).
 
 The composite rigid-body inertia is the platform block of the floating-base mass matrix with the legs
 frozen: the wrench the generated full-robot inverse dynamics (symbolic/functions.robot_function, paper
@@ -15,6 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..description.model import Robot
+from ..symbolic.functions import robot_function
+from .casadi_bridge import to_casadi
 
 
 @dataclass(frozen=True)
@@ -32,15 +35,15 @@ def stand_angles(robot: Robot) -> np.ndarray:
     return np.array([jt.stand.radians for leg in robot.legs for jt in leg.model.joints], float)
 
 
-def centroidal_model(robot: Robot, q=None) -> CentroidalModel:
-    """The single-rigid-body model of ``robot`` with its joints held at ``q`` (default: the stand posture)."""
-    from ..emit.casadi_bridge import to_casadi
-    from ..symbolic.functions import robot_function
+def centroidal_model(robot: Robot, q=None, fn=None) -> CentroidalModel:
+    """The single-rigid-body model of ``robot`` with its joints held at ``q`` (default: the stand posture).
+    fn: the CasADi function of the unloaded robot inverse dynamics when the caller has it (generate does)."""
     q = stand_angles(robot) if q is None else np.asarray(q, float).reshape(-1)
     N = robot.num_legs * robot.leg_dof
     if q.shape != (N,) or not np.all(np.isfinite(q)):
         raise ValueError(f"centroidal_model: q must be {N} finite joint angles (rad)")
-    fn = to_casadi(robot_function(robot, loaded=False), "robot_inverse_dynamics_unloaded")
+    if fn is None:
+        fn = to_casadi(robot_function(robot, loaded=False), "robot_inverse_dynamics_unloaded")
     zeros = np.zeros(N)
     block = np.zeros((6, 6))
     for k in range(6):

@@ -1,0 +1,259 @@
+"""The generated convex MPC (hx_mpc.h: hx_mpc_reference, hx_mpc_setup, hx_mpc_solve), double and float,
+against references that share no code with it: the stand model against the NumPy Newton-Euler and
+Pinocchio's CRBA on the original URDF; the plan against the uncondensed problem (every state an unknown,
+the dynamics as equalities, rows written in tests/test_mpc.py) solved by clarabel; the prediction against a
+rollout of the discrete model; and the status rules on random, degenerate, extreme and non-finite inputs."""
+
+from __future__ import annotations
+
+import ctypes
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from hexgen.check.reference import RobotReference
+from hexgen.description import load_robot
+from hexgen.emit.centroidal import centroidal_model, from_block, stand_angles
+from hexgen.mpc.dynamics import discrete
+from hexgen.mpc.horizon import Command, reference_trajectory
+from hexgen.toolchain.model import build_model
+
+from conftest import QUADRUPED
+from test_mpc import _uncondensed_forces
+
+HX_OK, HX_ERR_NULL, HX_ERR_NONFINITE_INPUT, HX_ERR_BAD_PARAMETER = 0, 1, 3, 9
+# Float plans are within FLOAT_BUDGET * cond(H) * eps_float of the optimum (share of its largest force):
+# measured 0.073 at worst over the 30 problems below (cond 9e3 .. 5e6; the force weight alone fixes the
+# directions of the forces the state does not see -- the feet pushing against each other -- so the
+# conditioning is 1 / force_weight's, and float cannot do better than cond * eps there).
+FLOAT_BUDGET = 0.25
+BASE = np.array([[0.2, 0.15, -0.28], [0.2, -0.15, -0.28], [-0.2, 0.15, -0.28], [-0.2, -0.15, -0.28]])
+
+
+@pytest.fixture(scope="module")
+def float_quadruped(tmp_path_factory):
+    robot = load_robot(QUADRUPED)
+    return build_model(robot, tmp_path_factory.mktemp("mpc_float"), precision="float")[1]
+
+
+def _schedule(kind: str, N: int, rng) -> np.ndarray:
+    """(N, 4) stance: trot / pace / bound pairs alternating every 2..6 steps, stand, or a trot with flight."""
+    pairs = {"trot": ([0, 3], [1, 2]), "pace": ([0, 2], [1, 3]), "bound": ([0, 1], [2, 3])}
+    if kind == "stand":
+        return np.ones((N, 4), bool)
+    half, shift = int(rng.integers(2, 7)), int(rng.integers(0, 6))
+    stance = np.zeros((N, 4), bool)
+    for k in range(N):
+        stance[k, pairs.get(kind, pairs["trot"])[((k + shift) // half) % 2]] = True
+    if kind == "flight":
+        stance[int(rng.integers(0, N))] = False
+    return stance
+
+
+def _random_problem(rng, N=10):
+    kind = ["trot", "pace", "bound", "stand", "flight"][int(rng.integers(0, 5))]
+    x0 = np.concatenate([rng.uniform(-0.08, 0.08, 2), rng.uniform(-3, 3, 1), rng.uniform(-0.5, 0.5, 2),
+                         rng.uniform(0.22, 0.32, 1), rng.uniform(-0.5, 0.5, 3), rng.uniform(-1, 1, 3), [-9.81]])
+    cmd = Command(*rng.uniform(-1.5, 1.5, 2), rng.uniform(-1, 1), rng.uniform(0.25, 0.3))
+    dt = float(rng.uniform(0.01, 0.04))
+    ref = reference_trajectory(x0, cmd, N, dt)
+    feet = np.array([BASE + rng.uniform(-0.03, 0.03, (4, 3)) - [cmd.vx * dt * k, 0, 0] for k in range(N)])
+    weights = np.concatenate([rng.uniform(0, 50, 12), [0.0]])
+    mu, sides = float(rng.uniform(0.3, 1.0)), int(rng.integers(3, 9))
+    f_min, f_max = float(rng.uniform(0, 10)), float(rng.uniform(80, 400))
+    force_weight = float(10 ** rng.uniform(-6, -4))
+    return dict(x0=x0, x_ref=ref, stance=_schedule(kind, N, rng), feet=feet, dt=dt, weights=weights,
+                force_weight=force_weight, mu=mu, f_min=f_min, f_max=f_max, sides=sides), cmd
+
+
+def _plan(lib, model, p):
+    return lib.mpc_plan(model, p["x0"], p["x_ref"], p["stance"], p["feet"], p["dt"], p["weights"], p["force_weight"],
+                        p["mu"], p["f_min"], p["f_max"], p["sides"])
+
+
+def _constraints_hold(f, p, tol):
+    """Every stance foot's force in its pyramid and normal bounds within tol (N); swing feet exactly 0."""
+    a = 2 * np.pi * np.arange(p["sides"]) / p["sides"]
+    on = p["stance"]
+    fs = f[on]
+    facets = np.cos(a)[None, :] * fs[:, :1] + np.sin(a)[None, :] * fs[:, 1:2] - p["mu"] * np.cos(np.pi / p["sides"]) * fs[:, 2:]
+    return (np.all(f[~on] == 0) and np.all(facets <= tol) and np.all(fs[:, 2] >= p["f_min"] - tol)
+            and np.all(fs[:, 2] <= p["f_max"] + tol))
+
+
+def test_the_emitted_stand_model_is_the_composite_rigid_body(paper, a1):
+    """hx_mpc_stand_model (constants in hx_mpc.c) against the NumPy Newton-Euler's platform block (hexapod) and
+    Pinocchio's CRBA on A1's original URDF, both at the description's stand posture."""
+    import pinocchio as pin
+    from hexgen.check.pinocchio_reference import PinocchioRobot
+    robot, _, lib = paper
+    mass, com, inertia = lib.mpc_stand_model()
+    ref, q, n = RobotReference(robot), stand_angles(robot), robot.num_legs * robot.leg_dof
+    block = np.column_stack([ref.inverse_dynamics(q, np.zeros(n), np.zeros(n), np.zeros(3 * robot.num_legs), np.zeros(3),
+                                                  np.zeros(3), np.eye(3)[k - 3] if k >= 3 else np.zeros(3),
+                                                  np.eye(3)[k] if k < 3 else np.zeros(3))[1] for k in range(6)])
+    want = from_block(block, q)
+    assert mass == pytest.approx(want.mass, rel=1e-12)
+    assert np.abs(com - want.com).max() <= 1e-12 and np.abs(inertia - want.inertia).max() <= 1e-10 * np.abs(want.inertia).max()
+    robot, _, lib = a1
+    mass, com, inertia = lib.mpc_stand_model()
+    p = PinocchioRobot(robot)
+    q = stand_angles(robot)
+    M = pin.crba(p.free, p.free.createData(), p.configuration(p.free, p.q_free, q, np.array([0, 0, 0.5, 0, 0, 0, 1.0])))
+    want = from_block(np.triu(M[:6, :6]) + np.triu(M[:6, :6], 1).T, q)
+    assert mass == pytest.approx(want.mass, rel=1e-12)
+    assert np.abs(com - (want.com - p.body_com)).max() <= 1e-12
+    assert np.abs(inertia - want.inertia).max() <= 1e-10 * np.abs(want.inertia).max()
+
+
+def test_the_reference_integrates_the_command(quadruped):
+    lib = quadruped[2]
+    rng = np.random.default_rng(5)
+    for _ in range(5):
+        x0 = np.concatenate([rng.uniform(-1, 1, 6), rng.uniform(-1, 1, 6), [-9.81]])
+        cmd = Command(*rng.uniform(-2, 2, 2), rng.uniform(-1.5, 1.5), rng.uniform(0.2, 0.4))
+        status, ref = lib.mpc_reference(x0, (cmd.vx, cmd.vy, cmd.yaw_rate, cmd.height), 10, 0.03)
+        assert status == HX_OK
+        # the arc of a constant-speed turn, independently: position after k steps of the exact midpoint rule
+        yaw, p = x0[2], x0[3:5].copy()
+        for k in range(10):
+            mid = yaw + 0.5 * cmd.yaw_rate * 0.03
+            p = p + 0.03 * np.array([np.cos(mid) * cmd.vx - np.sin(mid) * cmd.vy, np.sin(mid) * cmd.vx + np.cos(mid) * cmd.vy])
+            yaw += cmd.yaw_rate * 0.03
+            assert np.abs(ref[k, 3:5] - p).max() <= 1e-12 and ref[k, 2] == pytest.approx(yaw, abs=1e-12)
+        assert np.allclose(ref[:, 5], cmd.height) and np.allclose(ref[:, 12], -9.81) and np.all(ref[:, :2] == 0)
+    for bad in ((np.nan, 0, 0, 0.3), (0, 0, np.inf, 0.3)):
+        status, ref = lib.mpc_reference(np.zeros(13), bad, 10, 0.03)
+        assert status == HX_ERR_NONFINITE_INPUT and np.all(ref == 0)
+    assert lib.mpc_reference(np.zeros(13), (0, 0, 0, 0.3), 11, 0.03)[0] == HX_ERR_BAD_PARAMETER
+    assert lib.mpc_reference(np.zeros(13), (0, 0, 0, 0.3), 10, 0.0)[0] == HX_ERR_BAD_PARAMETER
+
+
+def test_the_plan_is_the_optimum_of_the_uncondensed_problem(quadruped, float_quadruped):
+    """30 random horizons (trot, pace, bound, stand, flight steps; random state, command, feet, weights, mu,
+    3-8 sides, normal bounds) against two references: clarabel's optimum of the uncondensed problem (within
+    1e-5: clarabel's own accuracy there, measured 1.7e-6 at worst against the others), and DAQP on the
+    condensed problem as hexgen.mpc.horizon builds it in NumPy (within 1e-9). Float within its budget; the
+    prediction against a rollout of the discrete model. Every plan is HX_OK: the problem is always feasible
+    (f = (0, 0, f_min) is in every pyramid)."""
+    import daqp
+    from hexgen.mpc.horizon import horizon_qp
+    robot, _, lib = quadruped
+    srb = centroidal_model(robot)
+    model = (srb.mass, srb.com, srb.inertia)
+    rng = np.random.default_rng(11)
+    worst_clarabel = worst_double = worst_float = 0.0
+    for _ in range(30):
+        p, _ = _random_problem(rng)
+        args = (p["x0"], p["x_ref"], p["stance"], p["feet"], p["dt"], p["weights"], p["force_weight"], p["mu"],
+                p["f_min"], p["f_max"], p["sides"])
+        uncondensed = _uncondensed_forces(srb, *args)
+        qp = horizon_qp(srb, *args)
+        U, _, flag, _ = daqp.solve(qp.H, qp.g, qp.C, np.full(len(qp.d), 1e30), qp.d, np.zeros(len(qp.d), dtype=np.int32))
+        assert flag == 1
+        want = qp.forces(U, 4)
+        scale = np.abs(want).max()
+        got = _plan(lib, model, p)
+        assert got.status == HX_OK, lib.status_string(got.status)
+        worst_clarabel = max(worst_clarabel, np.abs(got.horizon - uncondensed).max() / scale)
+        worst_double = max(worst_double, np.abs(got.horizon - want).max() / scale)
+        assert _constraints_hold(got.horizon, p, 1e-9 * p["f_max"])
+        assert np.array_equal(got.f, got.horizon[0])
+        x, roll = p["x0"].copy(), []
+        for k in range(len(want)):
+            on = p["stance"][k]
+            Ad, Bd = discrete(p["x_ref"][k, 2], srb.mass, srb.inertia, p["feet"][k][on], p["dt"])
+            x = Ad @ x + Bd @ got.horizon[k][on].reshape(-1)
+            roll.append(x)
+        assert np.abs(got.predicted - np.array(roll)).max() <= 1e-9 * (1 + np.abs(roll).max())
+        low = _plan(float_quadruped, model, p)
+        assert low.status == HX_OK, float_quadruped.status_string(low.status)
+        budget = FLOAT_BUDGET * np.linalg.cond(qp.H) * float(np.finfo(np.float32).eps) + 1e-5
+        worst_float = max(worst_float, np.abs(low.horizon - want).max() / scale / budget)
+        assert _constraints_hold(low.horizon, p, 2e-3 * (1 + p["mu"]) * p["f_max"])
+    assert worst_clarabel <= 1e-5, worst_clarabel
+    assert worst_double <= 1e-9, worst_double
+    assert worst_float <= 1.0, worst_float
+
+
+def test_degenerate_horizons(quadruped):
+    """No foot down anywhere (no unknowns): HX_OK and zero forces; no weight on the state: the least force,
+    f = (0, 0, f_min) on every stance foot."""
+    robot, _, lib = quadruped
+    srb = centroidal_model(robot)
+    model = (srb.mass, srb.com, srb.inertia)
+    p, _ = _random_problem(np.random.default_rng(3))
+    air = dict(p, stance=np.zeros((10, 4), bool))
+    r = _plan(lib, model, air)
+    assert r.status == HX_OK and r.unknowns == 0 and np.all(r.horizon == 0)
+    # free fall: the prediction is the ballistic flight
+    assert r.predicted[-1][11] == pytest.approx(p["x0"][11] - 9.81 * 10 * p["dt"], abs=1e-12)
+    lazy = dict(p, weights=np.zeros(13), f_min=7.0)
+    r = _plan(lib, model, lazy)
+    assert r.status == HX_OK
+    on = lazy["stance"]
+    assert np.allclose(r.horizon[on], [0, 0, 7.0], atol=1e-9)
+
+
+def _raw_solve_status(lib) -> int:
+    out = lib._mpc_output()
+    return lib._lib.hx_mpc_solve(lib._mpc_work, ctypes.byref(out)), out
+
+
+def test_bad_input_is_refused_and_the_outputs_zeroed(quadruped):
+    robot, _, lib = quadruped
+    srb = centroidal_model(robot)
+    model = (srb.mass, srb.com, srb.inertia)
+    p, _ = _random_problem(np.random.default_rng(4))
+    p["stance"] = _schedule("trot", 10, np.random.default_rng(4))
+    assert _plan(lib, model, p).status == HX_OK
+    for key in ("x0", "x_ref", "weights"):
+        for bad in (np.nan, np.inf, -np.inf):
+            q = dict(p, **{key: p[key].copy()})
+            q[key].flat[1] = bad
+            r = _plan(lib, model, q)
+            assert r.status == HX_ERR_NONFINITE_INPUT and np.all(r.horizon == 0) and np.all(r.f == 0)
+            status, out = _raw_solve_status(lib)        # a refused setup leaves nothing to solve
+            assert status == HX_ERR_BAD_PARAMETER and all(v == 0 for v in out.f)
+    k, i = np.argwhere(p["stance"])[0]
+    q = dict(p, feet=p["feet"].copy())
+    q["feet"][k, i, 0] = np.nan
+    assert _plan(lib, model, q).status == HX_ERR_NONFINITE_INPUT
+    k, i = np.argwhere(~p["stance"])[0]
+    q["feet"] = p["feet"].copy()
+    q["feet"][k, i, 0] = np.nan                          # a swing foot's position is not read
+    assert _plan(lib, model, q).status == HX_OK
+    for bad_model in ((np.nan, srb.com, srb.inertia), (0.0, srb.com, srb.inertia), (-1.0, srb.com, srb.inertia),
+                      (srb.mass, srb.com, -srb.inertia), (srb.mass, srb.com, srb.inertia + [[0, 1, 0], [0, 0, 0], [0, 0, 0]]),
+                      (srb.mass, srb.com, np.diag([1.0, 1.0, 0.0]))):
+        assert _plan(lib, bad_model, p).status in (HX_ERR_NONFINITE_INPUT, HX_ERR_BAD_PARAMETER)
+    for change in ({"dt": 0.0}, {"dt": -0.01}, {"mu": 0.0}, {"mu": 1e4}, {"sides": 2}, {"sides": 9}, {"f_min": -1.0},
+                   {"f_min": 50.0, "f_max": 50.0}, {"force_weight": 0.0}, {"weights": -np.ones(13)}):
+        r = _plan(lib, model, dict(p, **change))
+        assert r.status == HX_ERR_BAD_PARAMETER and np.all(r.horizon == 0), change
+    r = lib.mpc_plan(model, p["x0"], np.zeros((11, 13)), np.ones((11, 4)), np.zeros((11, 4, 3)), 0.03, p["weights"],
+                     1e-5, 0.6, 0, 100)
+    assert r.status == HX_ERR_BAD_PARAMETER            # 11 steps: beyond HX_MPC_MAX_STEPS
+    assert lib._lib.hx_mpc_setup(None, None, lib._mpc_work) == HX_ERR_NULL
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(seed=st.integers(0, 2 ** 31), exponent=st.integers(-30, 300), which=st.sampled_from(["x0", "feet", "f_max", "x_ref"]))
+def test_extreme_inputs_never_give_a_wrong_ok(quadruped, seed, exponent, which):
+    """Finite inputs scaled by 10^exponent: either an error status with zeroed outputs, or HX_OK with finite
+    forces inside every constraint (the C's own check is what makes that so)."""
+    robot, _, lib = quadruped
+    srb = centroidal_model(robot)
+    p, _ = _random_problem(np.random.default_rng(seed))
+    if which == "f_max":
+        p["f_max"] = p["f_min"] + 10.0 ** exponent
+    else:
+        p[which] = p[which] * 10.0 ** exponent
+    r = _plan(lib, (srb.mass, srb.com, srb.inertia), p)
+    if r.status == HX_OK:
+        assert np.all(np.isfinite(r.horizon)) and np.all(np.isfinite(r.predicted))
+        assert _constraints_hold(r.horizon, p, 1e-8 * (1 + p["mu"]) * p["f_max"])
+    else:
+        assert np.all(r.horizon == 0) and np.all(r.f == 0) and np.all(r.predicted == 0)
