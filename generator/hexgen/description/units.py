@@ -30,6 +30,10 @@ UNITS: dict[str, tuple[str, Fraction]] = {
     "N": ("force", Fraction(1)),
     "m/s^2": ("acceleration", Fraction(1)),
     "rad/s": ("angular_velocity", Fraction(1)),
+    "m/s": ("velocity", Fraction(1)),
+    "cm/s": ("velocity", Fraction(1, 100)),
+    "N/m": ("stiffness", Fraction(1)),
+    "N*s/m": ("damping", Fraction(1)),
     "s": ("time", Fraction(1)),
     "ms": ("time", Fraction(1, 1000)),
     "Hz": ("frequency", Fraction(1)),
@@ -76,7 +80,8 @@ RANGES: dict[str, Fraction] = {
     "length": Fraction(1000), "mass": Fraction(10 ** 5), "inertia": Fraction(10 ** 5), "angle": Fraction(36000),
     "torque": Fraction(10 ** 6), "force": Fraction(10 ** 7), "acceleration": Fraction(10 ** 4),
     "angular_velocity": Fraction(10 ** 4), "time": Fraction(10 ** 5), "frequency": Fraction(10 ** 6),
-    "viscous friction": Fraction(10 ** 6),
+    "viscous friction": Fraction(10 ** 6), "velocity": Fraction(100), "stiffness": Fraction(10 ** 7),
+    "damping": Fraction(10 ** 6),
 }
 
 
@@ -197,4 +202,4 @@ def example_unit(dimension: str) -> str:
 def _example(dimension: str) -> str:
     return {"length": "m", "mass": "kg", "inertia": "kg*m^2", "angle": "deg", "torque": "N*m",
             "force": "N", "acceleration": "m/s^2", "angular_velocity": "rad/s", "time": "s", "frequency": "Hz",
-            "viscous friction": "N*m*s/rad"}.get(dimension, "1")
+            "viscous friction": "N*m*s/rad", "velocity": "m/s", "stiffness": "N/m", "damping": "N*s/m"}.get(dimension, "1")

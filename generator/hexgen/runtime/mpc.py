@@ -46,7 +46,28 @@ def _structs(legs: int, real):
         _fields_ = [("f", real * (3 * legs)), ("horizon", real * (MAX_STEPS * legs * 3)),
                     ("predicted", real * (MAX_STEPS * STATE)), ("objective", real),
                     ("unknowns", ctypes.c_int), ("rows", ctypes.c_int), ("iterations", ctypes.c_int)]
-    return Model, Command, Input, Output
+    class LegsInput(ctypes.Structure):
+        _fields_ = [("q", ptr), ("qd", ptr), ("body_R", ptr), ("body_p", ptr), ("body_v", ptr), ("body_omega", ptr),
+                    ("f_world", ptr), ("stance_mask", ctypes.c_uint), ("swing_start", ptr), ("swing_end", ptr),
+                    ("swing_phase", ptr), ("swing_time", real), ("swing_height", real), ("kp", real), ("kd", real),
+                    ("gravity", real), ("tau_max", ptr)]
+
+    return Model, Command, Input, Output, LegsInput
+
+
+def _legs_output(legs: int, joints: int, real):
+    class LegsOutput(ctypes.Structure):
+        _fields_ = [("tau", real * joints), ("foot_target", real * (3 * legs)), ("saturated_mask", ctypes.c_uint)]
+    return LegsOutput
+
+
+@dataclass(frozen=True)
+class LegsResult:
+    """hx_mpc_legs_step's status, torques (N*m), swing targets (body frame, m) and saturated legs (mask)."""
+    status: int
+    tau: np.ndarray
+    foot_target: np.ndarray
+    saturated_mask: int
 
 
 class MpcCalls:
@@ -56,13 +77,16 @@ class MpcCalls:
         self.has_mpc = hasattr(self._lib, "hx_mpc_solve")
         if not self.has_mpc:
             return
-        self._mpc_model, self._mpc_command, self._mpc_input, self._mpc_output = _structs(self.num_legs, real)
+        (self._mpc_model, self._mpc_command, self._mpc_input, self._mpc_output,
+         self._legs_input) = _structs(self.num_legs, real)
+        self._legs_output = _legs_output(self.num_legs, self.num_joints, real)
         for name in ("hx_mpc_workspace_bytes", "hx_mpc_output_bytes"):
             getattr(self._lib, name).restype = ctypes.c_ulong
         if ctypes.sizeof(self._mpc_output) != self._lib.hx_mpc_output_bytes():
             raise RuntimeError("hx_mpc_output's layout differs from the harness's: regenerate and rebuild")
         self._mpc_work = ctypes.create_string_buffer(self._lib.hx_mpc_workspace_bytes())
-        for name in ("hx_mpc_reference", "hx_mpc_setup", "hx_mpc_solve"):
+        for name in ("hx_mpc_reference", "hx_mpc_setup", "hx_mpc_solve", "hx_mpc_legs_step", "hx_mpc_swing_point",
+                     "hx_mpc_foothold"):
             getattr(self._lib, name).restype = ctypes.c_int
 
     def _need_mpc(self):
@@ -114,3 +138,41 @@ class MpcCalls:
                          np.array(out.horizon[:]).reshape(MAX_STEPS, L, 3)[:steps],
                          np.array(out.predicted[:]).reshape(MAX_STEPS, STATE)[:steps], float(out.objective),
                          int(out.unknowns), int(out.rows), int(out.iterations))
+
+    def mpc_legs_step(self, q, qd, body_R, body_p, body_v, body_omega, f_world, stance, swing_start, swing_end,
+                      swing_phase, swing_time: float, swing_height: float, kp: float, kd: float, gravity: float = 9.81,
+                      tau_max=None) -> LegsResult:
+        """hx_mpc_legs_step (hx_mpc_legs.h): world frame; stance an iterable of L booleans; body_omega world axes."""
+        self._need_mpc()
+        L, N = self.num_legs, self.num_joints
+        arrays = [self._vector(v, size) for v, size in ((q, N), (qd, N), (body_R, 9), (body_p, 3), (body_v, 3),
+                                                         (body_omega, 3), (f_world, 3 * L), (swing_start, 3 * L),
+                                                         (swing_end, 3 * L), (swing_phase, L), (tau_max, N))]
+        ptrs = [None if a is None else a.ctypes.data_as(self._ptr) for a in arrays]
+        mask = sum(1 << j for j, on in enumerate(stance) if on)
+        inp = self._legs_input(*ptrs[:7], mask, *ptrs[7:10], float(swing_time), float(swing_height), float(kp),
+                               float(kd), float(gravity), ptrs[10])
+        out = self._legs_output()
+        status = self._lib.hx_mpc_legs_step(ctypes.byref(inp), ctypes.byref(out))
+        return LegsResult(status, np.array(out.tau[:]), np.array(out.foot_target[:]).reshape(L, 3), int(out.saturated_mask))
+
+    def mpc_swing_point(self, start, end, s: float, height: float):
+        """hx_mpc_swing_point: (status, p (3,), dp/ds (3,)), world (m)."""
+        self._need_mpc()
+        a, b = self._vector(start, 3), self._vector(end, 3)
+        p, dp = np.full(3, np.nan, self._dtype), np.full(3, np.nan, self._dtype)
+        status = self._lib.hx_mpc_swing_point(a.ctypes.data_as(self._ptr), b.ctypes.data_as(self._ptr), self._real(s),
+                                              self._real(height), p.ctypes.data_as(self._ptr), dp.ctypes.data_as(self._ptr))
+        return status, p, dp
+
+    def mpc_foothold(self, hip, v, v_command, stance_time: float, height: float, gravity: float = 9.81,
+                     k_capture: float = 1.0, ground_z: float = 0.0):
+        """hx_mpc_foothold: (status, p (3,)), world (m)."""
+        self._need_mpc()
+        a, b, c = self._vector(hip, 3), self._vector(v, 3), self._vector(v_command, 3)
+        p = np.full(3, np.nan, self._dtype)
+        status = self._lib.hx_mpc_foothold(a.ctypes.data_as(self._ptr), b.ctypes.data_as(self._ptr),
+                                           c.ctypes.data_as(self._ptr), self._real(stance_time), self._real(height),
+                                           self._real(gravity), self._real(k_capture), self._real(ground_z),
+                                           p.ctypes.data_as(self._ptr))
+        return status, p
