@@ -6,7 +6,7 @@ piecewise velocity commands like a joystick's. `hexgen simulate ROBOT --scenario
     [[command]]   at = "0 s";  vx = "0.5 m/s";  vy = "0 m/s";  yaw_rate = "0 rad/s";  ramp = "1 s";  gait = "stand"
     [body]        stand = { "*.thigh_joint" = "0.8 rad", ... }
     [mpc]         horizon = 10; step = "30 ms"; replan = "10 ms"; weights = [13 numbers]; force_weight = 1e-5
-                  mu = 0.6; pyramid_sides = 4; f_min = "5 N"; f_max = "250 N"
+                  mu = 0.6; pyramid_sides = 4; f_min = "5 N"; f_max = "250 N"; integral_gain = 2.0 (1/s)
     [swing]       height = "7 cm"; kp = "500 N/m"; kd = "12 N*s/m"; capture_gain = 1.0
     [control]     rate = "1 kHz"
     [terrain]     kind, amplitude, wavelength, seed (as the static scenarios)
@@ -84,6 +84,7 @@ class DynamicScenario:
     timestep: float
     foot_radius: float
     pushes: tuple[Push, ...] = ()
+    integral_gain: float = 2.0       # 1/s: the command the MPC is given gains the integral of the speed error
 
     def with_overrides(self, **changes) -> "DynamicScenario":
         return replace(self, **{k: v for k, v in changes.items() if v is not None})
@@ -105,7 +106,8 @@ class DynamicScenario:
 _SECTIONS = {
     "gait": (("kind",), ("period", "duty_factor", "stand")),
     "body": ((), ("stand",)),
-    "mpc": ((), ("horizon", "step", "replan", "weights", "force_weight", "mu", "pyramid_sides", "f_min", "f_max")),
+    "mpc": ((), ("horizon", "step", "replan", "weights", "force_weight", "mu", "pyramid_sides", "f_min", "f_max",
+                 "integral_gain")),
     "swing": ((), ("height", "kp", "kd", "capture_gain")),
     "control": ((), ("rate",)),
     "terrain": ((), ("kind", "amplitude", "wavelength", "seed")),
@@ -188,7 +190,8 @@ def load_dynamic_scenario(path: str | Path) -> DynamicScenario:
         seed=number("terrain", "seed", 0, 0, 2 ** 31 - 1, integer=True),
         duration=f("simulation", "duration", "time", positive=True),
         timestep=f("simulation", "timestep", "time", 0.0005, positive=True),
-        foot_radius=f("simulation", "foot_radius", "length", 0.02, positive=True), pushes=pushes)
+        foot_radius=f("simulation", "foot_radius", "length", 0.02, positive=True), pushes=pushes,
+        integral_gain=number("mpc", "integral_gain", 2.0, 0.0, 50.0))
     check_dynamic_scenario(sc)
     return sc
 

@@ -75,6 +75,7 @@ class MpcController:
         self.plan = Plan(HX_OK, np.zeros((self.L, 3)), np.zeros((0, self.L, 3)), np.zeros((0, self.L), bool), 0)
         self.count = 0
         self.plans = self.failures = 0
+        self.bias = np.zeros(3)                     # (vx, vy, yaw rate) added to the command: the error's integral
 
     def _ground(self, x: float, y: float) -> float:
         return float(self.terrain.height(x, y))
@@ -107,8 +108,10 @@ class MpcController:
             if not on[j]:
                 self.foothold[j] = self._foothold(j, com, R, v, v_cmd)
         self.was_stance = on
+        self._integrate(t, (vx, vy, yaw_rate), v, w, c, sn)
         if self.count % self.replan_every == 0:
-            self._replan(t, rpy, com, w, v, (vx, vy, yaw_rate), v_cmd, on, ground_feet, R)
+            cmd = (vx + self.bias[0], vy + self.bias[1], yaw_rate + self.bias[2])
+            self._replan(t, rpy, com, w, v, cmd, v_cmd, on, ground_feet, R)
         self.count += 1
         swing_start = self.liftoff + [0.0, 0.0, self.sc.foot_radius]     # the description's foot point: the sphere's centre
         swing_end = self.foothold + [0.0, 0.0, self.sc.foot_radius]
@@ -118,6 +121,20 @@ class MpcController:
         if legs.status != HX_OK:
             raise RuntimeError(f"hx_mpc_legs_step: {self.lib.status_string(legs.status)}")
         return legs.tau, self.plan.f_world, on, legs
+
+    def _integrate(self, t, cmd, v, w, c, sn):
+        """Integral action on the speed: the MPC's single rigid body does not know the legs' swing or the
+        plant's compliance, and a trot driven by the command alone settles ~12 % slow (A1 at 1 m/s); the
+        command it is given gains ki * integral(command - measured), bounded to half the command + 0.2 (m/s,
+        rad/s), and forgotten while the robot stands."""
+        ki = self.sc.integral_gain
+        if ki <= 0 or self.schedule.phase(t).max() < 0:
+            self.bias[:] = 0.0
+            return
+        measured = np.array([c * v[0] + sn * v[1], -sn * v[0] + c * v[1], w[2]])
+        self.bias += ki * (np.asarray(cmd) - measured) * self.period
+        bound = 0.5 * np.abs(cmd) + 0.2
+        self.bias = np.clip(self.bias, -bound, bound)
 
     def _replan(self, t, rpy, com, w, v, cmd, v_cmd, on, ground_feet, R):
         sc, N, dt = self.sc, self.sc.horizon, self.sc.mpc_step

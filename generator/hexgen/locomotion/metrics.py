@@ -28,18 +28,22 @@ def _yawed(v, yaw):
 
 
 def _moving_mean(x, window: int):
+    """Centred mean over `window` samples; NaN where the window does not fit (the first and last half window)."""
+    x = np.asarray(x, float)
     if window <= 1 or len(x) < window:
         return x
-    kernel = np.ones(window) / window
-    return np.vstack([np.convolve(x[:, k], kernel, mode="same") for k in range(x.shape[1])]).T if x.ndim > 1 \
-        else np.convolve(x, kernel, mode="same")
+    c = np.cumsum(np.concatenate([np.zeros((1,) + x.shape[1:]), x]), axis=0)
+    out = np.full(x.shape, np.nan)
+    half = window // 2
+    out[half:half + len(x) - window + 1] = (c[window:] - c[:-window]) / window
+    return out
 
 
 def tracking_window(log, info) -> np.ndarray:
     """The samples velocity tracking is judged on: from the start-up second on, half a gait period away from the
     end (the moving mean's edge), without the 0.3 s after each push."""
     t = log["t"]
-    keep = (t >= info["stand_time"] + 1.0) & (t <= t[-1] - 0.5 * info["gait_period"])
+    keep = (t >= info["stand_time"] + 1.0) & (t <= t[-1] - info["gait_period"])
     for p in info.get("pushes", []):
         keep &= ~((t >= p["at"]) & (t < p["at"] + 0.3 + info["gait_period"]))
     return keep
