@@ -83,13 +83,14 @@ def test_the_contact_schedule_starts_stops_and_lets_a_swing_finish():
     sc = ContactSchedule(gait, ((0.5, 1.62), (2.0, math.inf)))
     assert sc.stance(0.2).all() and sc.stance(1.9).all()
     assert list(sc.stance(0.5 + 0.01)) == [True, False, False, True]
-    # at 1.62 s the pair (1, 2) is 0.04 s into its swing of 0.15 s: it lands at 1.73 s, then stands
-    assert list(sc.stance(1.65)) == [True, False, False, True]
-    assert sc.stance(1.74).all()
-    assert sc.swing_progress(1.65)[1] == pytest.approx((0.04 + 0.03) / 0.15)
+    # at 1.62 s (gait time 1.12 s, phase 0.733) the pair (0, 3) is 0.07 s into its swing of 0.15 s: it lands
+    # 0.08 s later, at 1.70 s, then stands
+    assert list(sc.stance(1.65)) == [False, True, True, False]
+    assert sc.stance(1.71).all()
+    assert sc.swing_progress(1.65)[0] == pytest.approx((1.12 / 0.3 % 1 + 0.03 / 0.3 - 0.5) / 0.5)
     assert list(sc.stance(2.01)) == [True, False, False, True]            # the gait's clock restarts
     steps = sc.plan(1.6, 5, 0.03)
-    assert steps[:, 0].all() and steps[-1].all()
+    assert not steps[0, 0] and steps[0, 1] and steps[-1].all()      # leg 0 lands within the horizon
 
 
 def test_gait_intervals_follow_the_commands():
@@ -110,7 +111,7 @@ def test_gait_intervals_follow_the_commands():
     ("[mpc]\nhorizon = 12", "mpc.horizon"),
     ("[[push]]\nat = \"1 s\"\ndv = { unit = \"m/s\", xyz = [0, 1] }", "push[0].dv.xyz"),
 ])
-def test_bad_dynamic_scenarios_are_refused_in_one_line(tmp_path, change, field):
+def test_bad_dynamic_scenarios_are_refused_naming_file_field_and_fix(tmp_path, change, field):
     base = {"format": "format = 1", "[gait]": "[gait]\nkind = \"trot\"", "[[command]]": "[[command]]\nat = \"0 s\"",
             "[simulation]": "[simulation]\nduration = \"2 s\""}
     head = change.split("\n", 1)[0]
@@ -121,4 +122,4 @@ def test_bad_dynamic_scenarios_are_refused_in_one_line(tmp_path, change, field):
     with pytest.raises(DescriptionError) as e:
         load_dynamic_scenario(path)
     message = str(e.value)
-    assert field in message and "\n" not in message and str(path) in message
+    assert f"field '{field}'" in message and "fix:" in message and str(path) in message and "Traceback" not in message
