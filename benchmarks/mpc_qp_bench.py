@@ -1,8 +1,12 @@
 """The MPC's horizon QP (issue 26, item 2): which solver, measured before one is chosen or written.
 
-    .venv/bin/python benchmarks/mpc_qp_bench.py [--qps 200] [--runs 3]
+    .venv/bin/python benchmarks/mpc_qp_bench.py [--qps 200] [--runs 3] [--synthetic]
 
-QPs: A1's single-rigid-body model (imported from example-robot-data's URDF, hexgen.emit.centroidal), a trot
+QPs, recorded (default): every re-plan of a 3 s A1 trot of configs/trot_a1.toml on MuJoCo (the plans of the
+product path, hexgen.locomotion, 10 x 30 ms horizons re-planned every 10 ms: standing, trotting in place and
+accelerating to 1 m/s), the first --qps of them condensed by hexgen.mpc.horizon.horizon_qp for the
+contenders; the generated hx_mpc_setup + hx_mpc_solve (A1's generated C, -O3 -march=native) on the same
+inputs, setup timed apart. --synthetic: the earlier synthetic set -- A1's single-rigid-body model, a trot
 at 1 m/s re-planned every 30 ms over a horizon of 10 x 30 ms (diagonal pairs, 150 ms stance), the state
 0-2 cm / 0-0.05 rad off the reference, stance feet fixed in the world where a Raibert step put them:
 60 unknowns, 120 inequality rows each (hexgen.mpc.horizon.horizon_qp). Contenders, interleaved per QP in a
@@ -124,6 +128,70 @@ def reference(qp):
     return np.array(r.x)
 
 
+def recorded_qps(count: int):
+    """The plans of a 3 s A1 trot (configs/trot_a1.toml): ((inputs, HorizonQP), ...), and the scenario."""
+    import importlib.metadata
+    from hexgen.cli import main
+    from hexgen.description import load_robot
+    from hexgen.description.dynamic_scenario import load_dynamic_scenario
+    from hexgen.locomotion.run import run_dynamic
+    from hexgen.toolchain.model import build_model
+    urdf = Path(importlib.metadata.distribution("example-robot-data").locate_file(
+        "cmeel.prefix/share/example-robot-data/robots/a1_description/urdf/a1.urdf"))
+    BUILD.mkdir(parents=True, exist_ok=True)
+    assert main(["import", str(urdf), "-o", str(BUILD / "a1.toml"), "-q"]) == 0
+    robot = load_robot(BUILD / "a1.toml")
+    gen, lib = build_model(robot, BUILD / "a1_lib", opt="-O3")
+    sc = load_dynamic_scenario(ROOT / "configs" / "trot_a1.toml").with_overrides(duration=3.0)
+    record: list = []
+    run_dynamic(robot, sc, BUILD / "trot", controller_lib=lib, record=record)
+    from hexgen.simulate.setup import stand_pose
+    srb = centroidal_model(robot, stand_pose(robot, sc.stand, sc.source))
+    out = []
+    for inputs in record[:count]:
+        qp = horizon_qp(srb, inputs["x0"], inputs["x_ref"], inputs["stance"], inputs["feet"], sc.mpc_step,
+                        np.array(sc.weights), sc.force_weight, sc.mu_plan, sc.f_min, sc.f_max, sc.pyramid_sides)
+        out.append((inputs, qp))
+    return out, sc, srb, gen
+
+
+class HexgenMpc:
+    """The generated hx_mpc_setup + hx_mpc_solve of A1, timed in C (mpc_harness.c); setup reported apart."""
+    needs_inputs = True
+
+    def __init__(self, gen: Path, sc, srb):
+        self.name = "hexgen hx_mpc (generated C), cold"
+        self.sc, self.srb, self.setup_times = sc, srb, []
+        runtime = ROOT / "c_runtime"
+        so = BUILD / "libmpc_harness.so"
+        sources = [str(p) for p in sorted(Path(gen).glob("*.c"))] + [str(runtime / f) for f in ("hx_qp.c", "hx_qp_warm.c", "hx_runtime.c")]
+        subprocess.run(["cc", "-O3", "-march=native", "-std=c99", "-fPIC", "-shared", "-D_POSIX_C_SOURCE=199309L",
+                        f"-I{gen}", f"-I{runtime}", f"-I{ROOT / 'benchmarks'}", str(ROOT / "benchmarks" / "mpc_harness.c"),
+                        *sources, "-o", str(so), "-lm"], check=True)
+        from hexgen.runtime.mpc import _structs
+        self.Model, _, self.Input, _, _ = _structs(4, ctypes.c_double)
+        self.lib = ctypes.CDLL(str(so))
+        self.lib.bench_hx_mpc.restype = ctypes.c_int
+
+    def solve_inputs(self, inputs, qp):
+        d = ctypes.POINTER(ctypes.c_double)
+        sc = self.sc
+        arrays = [np.ascontiguousarray(np.asarray(inputs[k], float).reshape(-1)) for k in ("x0", "x_ref", "feet")]
+        weights = np.ascontiguousarray(sc.weights, float)
+        on = np.ascontiguousarray(np.asarray(inputs["stance"], np.uint8).reshape(-1))
+        model = self.Model(self.srb.mass, (ctypes.c_double * 3)(*self.srb.com), (ctypes.c_double * 9)(*self.srb.inertia.reshape(-1)))
+        inp = self.Input(len(inputs["x_ref"]), sc.mpc_step, arrays[0].ctypes.data_as(d), arrays[1].ctypes.data_as(d),
+                         on.ctypes.data_as(ctypes.POINTER(ctypes.c_ubyte)), arrays[2].ctypes.data_as(d),
+                         weights.ctypes.data_as(d), sc.force_weight, sc.mu_plan, sc.pyramid_sides, sc.f_min, sc.f_max)
+        f = np.zeros(3 * 4 * len(inputs["x_ref"]))
+        setup, solve, it = ctypes.c_double(), ctypes.c_double(), ctypes.c_int()
+        status = self.lib.bench_hx_mpc(ctypes.byref(model), ctypes.byref(inp), 5, ctypes.byref(setup), ctypes.byref(solve),
+                                       f.ctypes.data_as(d), ctypes.byref(it))
+        self.setup_times.append(setup.value * 1e-9)
+        U = np.concatenate([f.reshape(-1, 4, 3)[k, i] for k, i in qp.blocks]) if qp.blocks else np.zeros(0)
+        return (U if status == 0 else None), solve.value * 1e-9
+
+
 class HexgenCold:
     """compact: every row given as its three non-zeros (one foot's force), as the force distribution does."""
 
@@ -235,10 +303,10 @@ def run(qps, refs, contenders, rotation: int):
     times = {c.name: [] for c in contenders}
     errors = {c.name: [] for c in contenders}
     fails = {c.name: 0 for c in contenders}
-    for i, (_, qp) in enumerate(qps):
+    for i, (inputs, qp) in enumerate(qps):
         order = contenders[(i + rotation) % len(contenders):] + contenders[:(i + rotation) % len(contenders)]
         for c in order:
-            x, t = c.solve(qp)
+            x, t = c.solve_inputs(inputs, qp) if getattr(c, "needs_inputs", False) else c.solve(qp)
             times[c.name].append(t)
             if x is None:
                 fails[c.name] += 1
@@ -267,15 +335,23 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--qps", type=int, default=200)
     ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--synthetic", action="store_true", help="the synthetic trot QPs instead of a recorded trot's")
     args = ap.parse_args(argv)
-    model = a1_model()
-    qps = trot_qps(model, args.qps)
+    extra = []
+    if args.synthetic:
+        qps = trot_qps(a1_model(), args.qps)
+        source = "synthetic 1 m/s trot"
+    else:
+        qps, sc, srb, gen = recorded_qps(args.qps)
+        source = "recorded from a 3 s trot of configs/trot_a1.toml"
+        extra = [HexgenMpc(gen, sc, srb)]
+    qps = [(i, q) for i, q in qps if len(q.g) > 0]
     n, m = max(len(q.g) for _, q in qps), max(len(q.d) for _, q in qps)
-    print(f"A1 trot: {len(qps)} horizon QPs, {n} unknowns, {m} inequality rows (N = {N} x {DT * 1e3:.0f} ms)")
+    print(f"A1 trot ({source}): {len(qps)} horizon QPs, up to {n} unknowns and {m} inequality rows")
     refs = [reference(q) for _, q in qps]
     lib = build_harness(n, m)
-    contenders = [HexgenCold(lib, False), HexgenCold(lib, True), Osqp(False), Osqp(True), Daqp(False), Daqp(True), Piqp(False), Piqp(True),
-                  ProxSuite(False), ProxSuite(True)]
+    contenders = extra + [HexgenCold(lib, False), HexgenCold(lib, True), Osqp(False), Osqp(True), Daqp(False), Daqp(True),
+                          Piqp(False), Piqp(True), ProxSuite(False), ProxSuite(True)]
     per_run = []
     with _c_stdout_silenced():          # OSQP's polish prints from C whatever `verbose` says
         for r in range(args.runs):
@@ -289,8 +365,14 @@ def main(argv=None) -> int:
         failed = max(f[c.name] for _, _, f in per_run)
         print(f"{c.name:<32} {min(med):>9.1f} - {max(med):<9.1f} {min(p99):>7.1f} - {max(p99):<7.1f} {err:>15.2e} {failed:>7}")
         records.append({"solver": c.name, "median_us": med, "p99_us": p99, "max_rel_error": err, "failed": failed,
-                        "qps": len(qps), "unknowns": n, "rows": m, "date": time.strftime("%Y-%m-%d")})
-    merge("mpc_qp", records)
+                        "qps": len(qps), "unknowns": n, "rows": m, "source": source, "date": time.strftime("%Y-%m-%d")})
+    for c in extra:
+        per = len(c.setup_times) // max(args.runs, 1)
+        med = [1e6 * statistics.median(c.setup_times[r * per:(r + 1) * per]) for r in range(args.runs)]
+        print(f"{'  its hx_mpc_setup (apart)':<32} {min(med):>9.1f} - {max(med):<9.1f}")
+        records.append({"solver": "hexgen hx_mpc_setup (generated C)", "median_us": med, "qps": len(qps), "source": source,
+                        "date": time.strftime("%Y-%m-%d")})
+    merge("mpc_qp" if args.synthetic else "mpc_qp_recorded", records)
     return 0
 
 

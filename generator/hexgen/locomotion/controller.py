@@ -56,8 +56,12 @@ class MpcController:
     posture's feet (body frame, the description's contact points); height: the body origin's stand height
     above the ground (m)."""
 
-    def __init__(self, lib, scenario, srb, feet_body, height: float, gravity: float, terrain, groups=None):
+    def __init__(self, lib, scenario, srb, feet_body, height: float, gravity: float, terrain, groups=None,
+                 record: list | None = None):
+        """record: a list that receives every plan's inputs (dicts of x0, x_ref, stance, feet) -- the
+        recorded QPs of benchmarks/mpc_qp_bench.py."""
         self.lib, self.sc, self.srb = lib, scenario, srb
+        self.record = record
         self.L = len(feet_body)
         self.feet_body = np.asarray(feet_body, float)
         self.hips = self.feet_body.copy()
@@ -152,6 +156,8 @@ class MpcController:
                 stays = stays and sched[k, j]
                 if sched[k, j]:
                     feet[k, j] = (ground_feet[j] if stays else self.foothold_ahead(j, k, t, com, R, v, v_cmd)) - ref[k, 3:6]
+        if self.record is not None:
+            self.record.append({"x0": x0, "x_ref": ref, "stance": sched, "feet": feet})
         r = self.lib.mpc_plan(self.srb, x0, ref, sched, feet, dt, sc.weights, sc.force_weight, sc.mu_plan, sc.f_min,
                               sc.f_max, sc.pyramid_sides)
         self.plans += 1

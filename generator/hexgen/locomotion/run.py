@@ -31,10 +31,11 @@ class DynamicRunResult:
 
 
 def run_dynamic(robot: Robot, scenario, folder: Path, say=lambda m: None, controller_lib=None,
-                animate_fps: float = 0.0) -> DynamicRunResult:
+                animate_fps: float = 0.0, record: list | None = None) -> DynamicRunResult:
     """Log rows (per control period): t; com, com_v (world), rpy, omega (world); v_cmd (world), yaw_rate_cmd;
     q, tau; stance (L), f_plan and f_meas (L, 3, world, ON the feet), slide (L, 3) the feet's sliding velocity;
-    mpc_status (-1 between plans), mpc_iterations; saturated (mask); ground (the terrain under the CoM)."""
+    mpc_status (-1 between plans), mpc_iterations; saturated (mask); ground (the terrain under the CoM).
+    record: a list that receives every plan's inputs (MpcController)."""
     folder = Path(folder)
     q_stand = stand_pose(robot, scenario.stand, scenario.source)
     lib = controller_lib or build_library(robot, folder / "controller", say)
@@ -47,10 +48,12 @@ def run_dynamic(robot: Robot, scenario, folder: Path, say=lambda m: None, contro
     srb = (srb_model.mass, srb_model.com, srb_model.inertia)
     feet_b = np.array([lib.leg_fk(j, q_stand[n * j:n * j + n]) for j in range(L)])
     height = -float(feet_b[:, 2].mean()) + scenario.foot_radius     # body origin above the ground
+    # the field along +x as far as the fastest command could carry the robot, plus 1.5 m around
+    reach = max([abs(c.vx) + abs(c.vy) for c in scenario.commands] + [0.0]) * scenario.duration
     terrain = Terrain(scenario.terrain, scenario.terrain_amplitude, scenario.terrain_wavelength, scenario.seed,
-                      centre=(1.0, 0.0), direction=(1.0, 0.0))
+                      centre=(0.5 * reach, 0.0), direction=(1.0, 0.0), half_length=0.5 * reach + 1.5)
     g = float(robot.gravity)
-    ctl = MpcController(lib, scenario, srb, feet_b, height, g, terrain, groups)
+    ctl = MpcController(lib, scenario, srb, feet_b, height, g, terrain, groups, record)
     say(f"MuJoCo plant ({'original URDF' if robot.urdf is not None else 'hexgen MJCF'}), {scenario.terrain} terrain")
     plant = make_mujoco_plant(robot, terrain, scenario.timestep, scenario.foot_radius)
     plant.reset(q_stand, np.array([0.0, 0.0, height + terrain.height(0.0, 0.0)]))

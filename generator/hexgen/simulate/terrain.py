@@ -17,30 +17,36 @@ import math
 import numpy as np
 
 GRID = 0.01          # m, height-field resolution
-HALF_EXTENT = 1.5    # m, the height field spans [-1.5, 1.5]^2 around the centre
+HALF_EXTENT = 1.5    # m, the height field spans [-1.5, 1.5]^2 around the centre (unless given a longer x extent)
 TILES = 1.5          # m, the step tiles span [-1.5, 1.5]^2 around the centre
 GROUND_RGBA = "0.55 0.55 0.5 1"   # colour only (rendering)
 
 
 class Terrain:
     def __init__(self, kind: str, amplitude: float = 0.0, wavelength: float = 0.3, seed: int = 0,
-                 centre=(0.0, 0.0), direction=(1.0, 0.0)):
+                 centre=(0.0, 0.0), direction=(1.0, 0.0), half_length: float = HALF_EXTENT):
+        """half_length: the uneven field's half extent along x (m; y keeps HALF_EXTENT), for walks longer
+        than the crawls' 3 m square (a 20 s trot)."""
         self.kind, self.amplitude, self.wavelength, self.seed = kind, amplitude, wavelength, seed
+        self.hx, self.hy = max(float(half_length), HALF_EXTENT), HALF_EXTENT
         self.centre = np.array(centre, dtype=float)
         self.direction = np.array(direction, dtype=float) / max(float(np.hypot(*direction)), 1e-12)
         rng = np.random.default_rng(seed)
         if kind == "uneven":
-            n = int(round(2 * HALF_EXTENT / GRID)) + 1
-            axis = np.linspace(-HALF_EXTENT, HALF_EXTENT, n)
-            X, Y = np.meshgrid(axis, axis)          # rows along y, columns along x (MuJoCo's hfield layout)
-            count = int((2 * HALF_EXTENT / wavelength) ** 2 * 2)
+            nx, ny = int(round(2 * self.hx / GRID)) + 1, int(round(2 * self.hy / GRID)) + 1
+            X, Y = np.meshgrid(np.linspace(-self.hx, self.hx, nx), np.linspace(-self.hy, self.hy, ny))
+            # rows along y, columns along x (MuJoCo's hfield layout)
+            count = int((2 * self.hx / wavelength) * (2 * self.hy / wavelength) * 2)
             Z = np.zeros_like(X)
             for _ in range(count):
-                cx, cy = rng.uniform(-HALF_EXTENT, HALF_EXTENT, 2)
+                if self.hx == HALF_EXTENT:
+                    cx, cy = rng.uniform(-HALF_EXTENT, HALF_EXTENT, 2)
+                else:
+                    cx, cy = rng.uniform(-self.hx, self.hx), rng.uniform(-self.hy, self.hy)
                 Z += rng.uniform(-1, 1) * np.exp(-((X - cx) ** 2 + (Y - cy) ** 2) / (2 * (0.35 * wavelength) ** 2))
             Z *= amplitude / max(np.abs(Z).max(), 1e-12)
             self.grid = Z
-            self.n = n
+            self.n, self.nx = ny, nx
         elif kind == "steps":
             k = int(math.ceil(2 * TILES / wavelength))
             self.tiles = rng.uniform(-amplitude, amplitude, (k, k))
@@ -59,8 +65,8 @@ class Terrain:
             if 0 <= i < self.k and 0 <= j < self.k:
                 return float(self.tiles[i, j])
             return 0.0
-        fx, fy = (u + HALF_EXTENT) / GRID, (v + HALF_EXTENT) / GRID
-        if not (0 <= fx < self.n - 1 and 0 <= fy < self.n - 1):
+        fx, fy = (u + self.hx) / GRID, (v + self.hy) / GRID
+        if not (0 <= fx < self.nx - 1 and 0 <= fy < self.n - 1):
             return 0.0
         j, i = int(fx), int(fy)
         a, b = fx - j, fy - i
@@ -90,8 +96,8 @@ class Terrain:
         if self.kind != "uneven":
             return ""
         top = float(self.grid.max() - self.grid.min())
-        return (f'<hfield name="terrain" nrow="{self.n}" ncol="{self.n}" '
-                f'size="{HALF_EXTENT} {HALF_EXTENT} {max(top, 1e-6)!r} 0.1"/>')
+        return (f'<hfield name="terrain" nrow="{self.n}" ncol="{self.nx}" '
+                f'size="{self.hx} {self.hy} {max(top, 1e-6)!r} 0.1"/>')
 
     def mjcf_ground(self) -> str:
         cx, cy = (float(c) for c in self.centre)
@@ -100,7 +106,7 @@ class Terrain:
         if self.kind == "uneven":
             return (f'<geom name="floor" type="hfield" hfield="terrain" pos="{cx!r} {cy!r} {float(self.grid.min())!r}" '
                     f'rgba="{GROUND_RGBA}"/>'
-                    '<geom name="floor_outside" type="plane" pos="0 0 -0.2" size="10 10 0.1"/>')
+                    f'<geom name="floor_outside" type="plane" pos="0 0 -0.2" size="{max(10.0, 2 * self.hx + abs(cx))!r} 10 0.1"/>')
         if self.kind == "step":   # the low side is the plane at 0 (or the box's top when stepping down)
             low, high = min(0.0, float(self.amplitude)), max(0.0, float(self.amplitude))
             heading = math.degrees(math.atan2(float(self.direction[1]), float(self.direction[0])))
