@@ -223,7 +223,9 @@ class Osqp:
         P, A = sp.csc_matrix(np.triu(qp.H)), sp.csc_matrix(qp.C)
         u = np.full(len(qp.d), np.inf)
         t0 = time.perf_counter()
-        if self.warm and self.solver is not None:
+        same = getattr(self, 'shape', None) == (len(qp.g), len(qp.d))   # a new size: set up again
+        self.shape = (len(qp.g), len(qp.d))
+        if self.warm and self.solver is not None and same:
             self.solver.update(Px=P.data, q=qp.g, l=qp.d)
         else:
             self.solver = osqp.OSQP()
@@ -244,7 +246,9 @@ class Daqp:
         up, lo = np.full(len(qp.d), 1e30), np.ascontiguousarray(qp.d)
         sense = np.zeros(len(qp.d), dtype=np.int32)
         t0 = time.perf_counter()
-        if self.warm and self.model is not None:
+        same = getattr(self, 'shape', None) == (len(qp.g), len(qp.d))   # a new size: set up again
+        self.shape = (len(qp.g), len(qp.d))
+        if self.warm and self.model is not None and same:
             self.model.update(H=np.ascontiguousarray(qp.H), f=np.ascontiguousarray(qp.g))
             x, _, flag, _ = self.model.solve()
         elif self.warm:
@@ -265,7 +269,9 @@ class Piqp:
         import piqp
         H, G, h = np.asfortranarray(qp.H), np.asfortranarray(-qp.C), -qp.d
         t0 = time.perf_counter()
-        if self.warm and self.solver is not None:
+        same = getattr(self, 'shape', None) == (len(qp.g), len(qp.d))   # a new size: set up again
+        self.shape = (len(qp.g), len(qp.d))
+        if self.warm and self.solver is not None and same:
             self.solver.update(P=H, c=qp.g)
         else:
             self.solver = piqp.DenseSolver()
@@ -285,7 +291,9 @@ class ProxSuite:
         import proxsuite
         n, m = len(qp.g), len(qp.d)
         t0 = time.perf_counter()
-        if self.warm and self.qp is not None:
+        same = getattr(self, 'shape', None) == (len(qp.g), len(qp.d))   # a new size: set up again
+        self.shape = (len(qp.g), len(qp.d))
+        if self.warm and self.qp is not None and same:
             self.qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
             self.qp.update(H=qp.H, g=qp.g)
         else:
