@@ -8,7 +8,7 @@ DEMO_DIR := build/demo
 
 ROBOTS_DIR = $(shell $(PY) -c "import importlib.metadata as m; print(m.distribution('example-robot-data').locate_file('cmeel.prefix/share/example-robot-data/robots'))" 2>/dev/null)
 
-.PHONY: import-examples walk-a1 firmware-report-a1 demo test venv deps-demo deps-test deps-firmware deps-simulate deps-bench regenerate verify simulate bench firmware-test \
+.PHONY: import-examples walk-a1 trot-a1 firmware-report-a1 demo test venv deps-demo deps-test deps-firmware deps-simulate deps-bench regenerate verify simulate bench firmware-test \
         firmware-report fuzz clean test-steps demo-steps
 
 # System packages: tools/system_deps.py is the one list (installs the missing ones with apt-get on Debian).
@@ -46,6 +46,10 @@ demo-steps: deps-demo $(PY)
 # An imported quadruped walking: A1 from example-robot-data's URDF, MuJoCo compiling that same URDF.
 walk-a1: import-examples
 	$(VENV)/bin/hexgen simulate build/robots/a1.toml --scenario configs/crawl_a1.toml --animate --fps 4 -o build/sim/a1
+
+# The imported A1 trots 20 s at 1 m/s on the generated convex MPC (configs/trot_a1.toml), with its GIF.
+trot-a1: import-examples
+	$(VENV)/bin/hexgen simulate build/robots/a1.toml --scenario configs/trot_a1.toml --animate --fps 10 -o build/sim/trot_a1
 
 simulate: deps-simulate $(PY)
 	$(VENV)/bin/hexgen simulate $(CONFIG) --scenario $(SCENARIO) --plant mujoco --animate --fps 4 -o build/sim/mujoco

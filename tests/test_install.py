@@ -68,7 +68,8 @@ def _run(bin_dir: Path, cwd: Path, *args: str, expect: int = 0) -> str:
 
 
 def test_every_command_runs_from_the_installed_wheel(installed, bench, tmp_path):
-    """info, generate, build, verify, export, import, identify, simulate: each exits 0 from the clean install,
+    """info, generate, build, verify, export, import, identify, simulate (a crawl and a trot): each exits 0 from the
+    clean install,
     run outside the source tree, and what it wrote is read back. identify fits the paper hexapod's bench log of
     tests/test_identify.py (planning an excitation takes minutes; the editable tree's test plans that one)."""
     where = subprocess.run([str(installed / "python"), "-c", "import hexgen; print(hexgen.__file__)"], cwd=tmp_path,
@@ -94,4 +95,9 @@ def test_every_command_runs_from_the_installed_wheel(installed, bench, tmp_path)
               "-o", "sim", "-q")
     assert "outcome: completed" in out, out
     assert (tmp_path / "sim" / "summary.json").exists() and list((tmp_path / "sim").glob("*.png"))
+    # the dynamic gait: Solo12 (imported above, from its original URDF) trots on the generated MPC for 3 s
+    out = run("simulate", "solo12.toml", "--scenario", str(CONFIGS / "trot_solo12.toml"), "--duration", "3", "-o", "trot",
+              "-q")
+    assert "completed: 3 s of trot" in out and "MISS" not in out, out
+    assert (tmp_path / "trot" / "velocity.png").exists() and (tmp_path / "trot" / "log.npz").exists()
 

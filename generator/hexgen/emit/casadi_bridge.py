@@ -6,6 +6,8 @@ node whatever the number of uses; CasADi's ``cse`` then merges structurally equa
 
 from __future__ import annotations
 
+import re
+
 import casadi as ca
 import sympy as sp
 
@@ -176,4 +178,7 @@ def to_casadi(fn: SymbolicFunction, c_name: str) -> ca.Function:
     convert = _Converter(fn.definitions, env)
     outputs = [ca.vertcat(*[convert(sp.sympify(e)) for e in port.entries]) for port in fn.outputs]
     outputs = ca.cse(outputs)
-    return ca.Function(c_name, sx_inputs, outputs, [p.name for p in fn.inputs], [p.name for p in fn.outputs])
+    # CasADi refuses a name with consecutive underscores (a leg model "leg_" makes hxk_leg__fk); the name is
+    # only CasADi's label -- the C kernel's name comes from the templates -- so the runs are collapsed for it
+    label = re.sub(r"_{2,}", "_", c_name)
+    return ca.Function(label, sx_inputs, outputs, [p.name for p in fn.inputs], [p.name for p in fn.outputs])
