@@ -5,6 +5,9 @@
  * Notation: H = L L^T, J = L^-T. With the active normals N (columns), J^T N = [R; 0] with R upper
  * triangular. A step towards a violated constraint n_p uses d = J^T n_p: the primal direction is
  * z = J2 d2 (the columns of J past the active count q) and the dual direction r = R^-1 d1.
+ * J is stored by columns (w->J + k n is J's column k): the Givens rotations of two columns and the sums
+ * z = sum_k d_k J_k then run over contiguous memory, which the compiler vectorises (the horizon QP of the
+ * MPC spends most of its time there).
  */
 #include "hx_qp_impl.h"
 
@@ -61,42 +64,71 @@ static int normal_of(const hx_qp_problem *p, const hx_qp_space *w, int k, int si
   return col;
 }
 
-/* Rotate columns a and b of J (n rows) by the Givens pair (c, s). */
+/* Rotate columns a and b of J (n entries each, stored contiguously) by the Givens pair (c, s). */
 static void rotate_columns(hx_real *J, int n, int a, int b, hx_real c, hx_real s) {
+  hx_real *restrict ja = J + a * n, *restrict jb = J + b * n;
   int i;
   for (i = 0; i < n; ++i) {
-    hx_real ja = J[i * n + a], jb = J[i * n + b];
-    J[i * n + a] = c * ja + s * jb;
-    J[i * n + b] = -s * ja + c * jb;
+    const hx_real x = ja[i], y = jb[i];
+    ja[i] = c * x + s * y;
+    jb[i] = -s * x + c * y;
   }
+}
+
+/* out = sum_{k = from}^{n-1} a_k J_k (J's columns): the product J[:, from:] a[from:], as axpys. */
+static void columns_times(const hx_real *J, int n, int from, const hx_real *a, hx_real *restrict out) {
+  int i, k;
+  for (i = 0; i < n; ++i) out[i] = 0;
+  for (k = from; k < n; ++k) {
+    const hx_real ak = a[k], *restrict col = J + k * n;
+    if (ak == 0) continue;
+    for (i = 0; i < n; ++i) out[i] += ak * col[i];
+  }
+}
+
+/* a . b with four partial sums: the Cholesky's dot products are its whole cost, and one running sum is a
+ * chain of dependent additions the compiler may not reorder (no -ffast-math) */
+static hx_real dot4(const hx_real *a, const hx_real *b, int n) {
+  hx_real s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  int k = 0;
+  for (; k + 4 <= n; k += 4) {
+    s0 += a[k] * b[k];
+    s1 += a[k + 1] * b[k + 1];
+    s2 += a[k + 2] * b[k + 2];
+    s3 += a[k + 3] * b[k + 3];
+  }
+  for (; k < n; ++k) s0 += a[k] * b[k];
+  return (s0 + s1) + (s2 + s3);
 }
 
 /* Factor H = L L^T and set J = L^-T (J = I when H is NULL). Returns 0, or -1 if H is not positive definite. */
 static int init_factor(const hx_qp_problem *p, const hx_qp_space *w) {
   int n = p->n, i, j, k;
-  hx_real *L = w->R; /* R is free until the first constraint enters */
+  hx_real *L = w->R, *inv = w->r; /* R and r are free until the first constraint enters */
   if (p->H == NULL) {
     for (i = 0; i < n * n; ++i) w->J[i] = 0;
     for (i = 0; i < n; ++i) w->J[i * n + i] = 1;
     return 0;
   }
   for (j = 0; j < n; ++j) {
-    hx_real s = p->H[j * n + j];
-    for (k = 0; k < j; ++k) s -= L[j * n + k] * L[j * n + k];
+    const hx_real s = p->H[j * n + j] - dot4(L + j * n, L + j * n, j);
     if (!(s > 0)) return -1;
     L[j * n + j] = hx_sqrt(s);
-    for (i = j + 1; i < n; ++i) {
-      hx_real t = p->H[i * n + j];
-      for (k = 0; k < j; ++k) t -= L[i * n + k] * L[j * n + k];
-      L[i * n + j] = t / L[j * n + j];
-    }
+    inv[j] = 1 / L[j * n + j];   /* one division per column, not one per entry */
+    for (i = j + 1; i < n; ++i) L[i * n + j] = (p->H[i * n + j] - dot4(L + i * n, L + j * n, j)) * inv[j];
   }
-  /* J = L^-T: solve L^T J = I column by column (J upper triangular) */
+  /* J = L^-T: solve L^T J = I column by column; J is upper triangular, so column j has entries 0..j.
+   * Backward substitution by L's rows: once entry k is known, k's share leaves the entries above it (an
+   * axpy over the contiguous row k of L, not a dot product down its column). */
   for (j = 0; j < n; ++j) {
-    for (i = n - 1; i >= 0; --i) {
-      hx_real t = (i == j) ? 1 : 0;
-      for (k = i + 1; k < n; ++k) t -= L[k * n + i] * w->J[k * n + j];
-      w->J[i * n + j] = t / L[i * n + i];
+    hx_real *restrict col = w->J + j * n;
+    for (i = 0; i < n; ++i) col[i] = 0;
+    col[j] = 1;
+    for (k = j; k >= 0; --k) {
+      const hx_real *restrict row = L + k * n;
+      const hx_real xk = col[k] * inv[k];
+      col[k] = xk;
+      for (i = 0; i < k; ++i) col[i] -= xk * row[i];
     }
   }
   return 0;
@@ -106,21 +138,15 @@ static int init_factor(const hx_qp_problem *p, const hx_qp_space *w) {
 static void directions(const hx_qp_problem *p, const hx_qp_space *w, int q, int col) {
   int n = p->n, i, k;
   if (col >= 0) {
-    const hx_real *j0 = w->J + col * n, *j1 = j0 + n, *j2 = j1 + n;
     hx_real a0 = w->np[col], a1 = w->np[col + 1], a2 = w->np[col + 2];
-    for (k = 0; k < n; ++k) w->dv[k] = j0[k] * a0 + j1[k] * a1 + j2[k] * a2;
-  } else {
     for (k = 0; k < n; ++k) {
-      hx_real s = 0;
-      for (i = 0; i < n; ++i) s += w->J[i * n + k] * w->np[i];
-      w->dv[k] = s;
+      const hx_real *jk = w->J + k * n + col;
+      w->dv[k] = jk[0] * a0 + jk[1] * a1 + jk[2] * a2;
     }
+  } else {
+    for (k = 0; k < n; ++k) w->dv[k] = dot(w->J + k * n, w->np, n);
   }
-  for (i = 0; i < n; ++i) {
-    hx_real s = 0;
-    for (k = q; k < n; ++k) s += w->J[i * n + k] * w->dv[k];
-    w->z[i] = s;
-  }
+  columns_times(w->J, n, q, w->dv, w->z);
   for (i = q - 1; i >= 0; --i) {
     hx_real s = w->dv[i];
     for (k = i + 1; k < q; ++k) s -= w->R[i * n + k] * w->r[k];
@@ -280,7 +306,7 @@ static void form_q(const hx_qp_problem *p, const hx_qp_space *w) {
   for (i = 0; i < n * n; ++i) w->J[i] = 0;
   for (i = 0; i < n; ++i) w->J[i * n + i] = 1;
   for (k = p->me - 1; k >= 0; --k) {
-    for (j = k; j < n; ++j) reflect(w, n, k, w->J + j, n);
+    for (j = k; j < n; ++j) reflect(w, n, k, w->J + j * n, 1);   /* column j of Q */
   }
 }
 
@@ -298,13 +324,7 @@ static void form_q(const hx_qp_problem *p, const hx_qp_space *w) {
 static int settle(const hx_qp_problem *p, const hx_qp_space *w, int q, hx_real *x) {
   int n = p->n, i, k, worst = -1;
   hx_real *y = w->z, *g = w->np, big = 0, most = 0;
-  for (k = 0; k < n; ++k) {
-    hx_real t = 0;
-    if (p->c != NULL) {
-      for (i = 0; i < n; ++i) t += w->J[i * n + k] * p->c[i];
-    }
-    g[k] = t;
-  }
+  for (k = 0; k < n; ++k) g[k] = p->c != NULL ? dot(w->J + k * n, p->c, n) : 0;
   for (k = 0; k < q; ++k) {
     const int a = w->active[k];
     hx_real b = a < p->me ? p->e[a] : p->d[a - p->me];
@@ -313,8 +333,8 @@ static int settle(const hx_qp_problem *p, const hx_qp_space *w, int q, hx_real *
     y[k] = b / w->R[k * n + k];
   }
   for (k = q; k < n; ++k) y[k] = -g[k];
+  columns_times(w->J, n, 0, y, w->dv);
   for (i = 0; i < n; ++i) {
-    w->dv[i] = dot(&w->J[i * n], y, n);
     if (!(w->dv[i] - w->dv[i] == 0)) return -1;
   }
   for (k = q - 1; k >= 0; --k) {
@@ -375,12 +395,9 @@ int hx_qp_solve_in(const hx_qp_problem *p, const hx_qp_space *w, hx_real *x, hx_
     if (init_factor(p, w) != 0) return HX_QP_NOT_CONVEX;
     /* unconstrained minimum x = -H^-1 c = -J J^T c */
     if (p->c != NULL) {
-      for (k = 0; k < n; ++k) {
-        hx_real s = 0;
-        for (i = 0; i < n; ++i) s += w->J[i * n + k] * p->c[i];
-        w->dv[k] = s;
-      }
-      for (i = 0; i < n; ++i) x[i] = -dot(&w->J[i * n], w->dv, n);
+      for (k = 0; k < n; ++k) w->dv[k] = dot(w->J + k * n, p->c, n);
+      columns_times(w->J, n, 0, w->dv, x);
+      for (i = 0; i < n; ++i) x[i] = -x[i];
     } else {
       for (i = 0; i < n; ++i) x[i] = 0;
     }
