@@ -162,7 +162,8 @@ static int bad_setup(hx_mpc_workspace *ws, int status) {
 
 int hx_mpc_setup(const hx_mpc_model *model, const hx_mpc_input *in, hx_mpc_workspace *ws) {
   hx_real Iinv[9], x[NS];
-  int N, n = 0, m = 0, k, i, j, sides, b;
+  const hx_real *tau_max = in != NULL && in->tau_max != NULL ? in->tau_max : hx_fdp_default_tau_max;
+  int N, n = 0, m = 0, k, i, j, sides, b, per_foot;
   if (ws == NULL) return HX_ERR_NULL;
   if (model == NULL || in == NULL || in->x0 == NULL || in->x_ref == NULL || in->stance == NULL || in->feet == NULL ||
       in->weights == NULL) {
@@ -178,6 +179,14 @@ int hx_mpc_setup(const hx_mpc_model *model, const hx_mpc_input *in, hx_mpc_works
   }
   for (k = 0; k < N * NL; ++k) {
     if (in->stance[k] && !all_finite(in->feet + 3 * k, 3)) return bad_setup(ws, HX_ERR_NONFINITE_INPUT);
+  }
+  if (in->torque_jacobians != NULL &&
+      (!all_finite(in->torque_jacobians, NL * 3 * HX_LEG_DOF) || !all_finite(tau_max, HX_NUM_JOINTS) ||
+       (in->tau_offset != NULL && !all_finite(in->tau_offset, HX_NUM_JOINTS)))) {
+    return bad_setup(ws, HX_ERR_NONFINITE_INPUT);
+  }
+  for (i = 0; in->torque_jacobians != NULL && i < HX_NUM_JOINTS; ++i) {
+    if (!(tau_max[i] > 0)) return bad_setup(ws, HX_ERR_BAD_PARAMETER);
   }
   if (!(in->dt > 0) || !(in->force_weight > 0) || !(in->mu > 0) || in->mu > HX_FDP_MU_MAX || sides < 3 ||
       sides > HX_FDP_MAX_SIDES || !(in->f_min >= 0) || !(in->f_max > in->f_min) || !(model->mass > 0) ||
@@ -196,7 +205,8 @@ int hx_mpc_setup(const hx_mpc_model *model, const hx_mpc_input *in, hx_mpc_works
       }
     }
   }
-  m = (sides + 2) * (n / 3);
+  per_foot = sides + 2 + (in->torque_jacobians != NULL ? 2 * HX_LEG_DOF : 0);
+  m = per_foot * (n / 3);
   ws->steps = N;
   ws->n = n;
   ws->m = m;
@@ -276,9 +286,11 @@ int hx_mpc_setup(const hx_mpc_model *model, const hx_mpc_input *in, hx_mpc_works
   }
   if (!all_finite(ws->H, n * n) || !all_finite(ws->g, n)) return bad_setup(ws, HX_ERR_NONFINITE_OUTPUT);
 
-  /* per stance foot and step: the pyramid's facets, f_z >= f_min, -f_z >= -f_max */
+  /* per stance foot and step: the pyramid's facets, f_z >= f_min, -f_z >= -f_max, and the torque rows
+   * tau_offset - J_w^T f >= -tau_max, J_w^T f - tau_offset >= -tau_max, i.e. (J_w column c) . f >= off - max
+   * and -(J_w column c) . f >= -off - max */
   for (b = 0; b < n / 3; ++b) {
-    const int row0 = (sides + 2) * b;
+    const int row0 = per_foot * b, foot = ws->block_foot[b];
     for (j = 0; j < sides; ++j) {
       hx_real *c3 = ws->C3 + 3 * (row0 + j);
       c3[0] = -mpc_facet_normal[sides - 3][j][0];
@@ -294,7 +306,24 @@ int hx_mpc_setup(const hx_mpc_model *model, const hx_mpc_input *in, hx_mpc_works
     ws->C3[3 * (row0 + sides + 1) + 1] = 0;
     ws->C3[3 * (row0 + sides + 1) + 2] = -1;
     ws->d[row0 + sides + 1] = -in->f_max;
-    for (j = 0; j < sides + 2; ++j) ws->Ccol[row0 + j] = 3 * b;
+    for (j = 0; j < sides + 2; ++j) ws->row_scale[row0 + j] = (1 + in->mu) * in->f_max;
+    for (j = 0; in->torque_jacobians != NULL && j < HX_LEG_DOF; ++j) {
+      const hx_real *Jw = in->torque_jacobians + foot * 3 * HX_LEG_DOF;
+      const int joint = HX_LEG_DOF * foot + j, r = row0 + sides + 2 + 2 * j;
+      const hx_real off = in->tau_offset != NULL ? in->tau_offset[joint] : 0;
+      const hx_real a0 = Jw[j], a1 = Jw[HX_LEG_DOF + j], a2 = Jw[2 * HX_LEG_DOF + j];
+      ws->C3[3 * r + 0] = a0;
+      ws->C3[3 * r + 1] = a1;
+      ws->C3[3 * r + 2] = a2;
+      ws->d[r] = off - tau_max[joint];
+      ws->C3[3 * (r + 1) + 0] = -a0;
+      ws->C3[3 * (r + 1) + 1] = -a1;
+      ws->C3[3 * (r + 1) + 2] = -a2;
+      ws->d[r + 1] = -off - tau_max[joint];
+      ws->row_scale[r] = ws->row_scale[r + 1] =
+          1 + tau_max[joint] + hx_fabs(off) + hx_sqrt(a0 * a0 + a1 * a1 + a2 * a2) * in->f_max;
+    }
+    for (j = 0; j < per_foot; ++j) ws->Ccol[row0 + j] = 3 * b;
   }
   ws->ready = 1;
   return HX_OK;
@@ -308,13 +337,16 @@ static int bad_solve(hx_mpc_output *out, int status) {
 int hx_mpc_solve(hx_mpc_workspace *ws, hx_mpc_output *out) {
   hx_qp_problem p;
   hx_qp_space space;
-  const hx_real tol_f = HX_MPC_CHECK_TOL * (1 + ws->mu) * ws->f_max;
+  hx_real tol_min = 0;
   int status, iterations = 0, i, j, k, b;
   hx_real objective = 0;
   if (out == NULL) return HX_ERR_NULL;
   if (ws == NULL) return bad_solve(out, HX_ERR_NULL);
   if (ws->ready != 1) return bad_solve(out, HX_ERR_BAD_PARAMETER);
   memset(out, 0, sizeof(*out));
+  for (i = 0; i < ws->m; ++i) {
+    if (i == 0 || ws->row_scale[i] < tol_min) tol_min = ws->row_scale[i];
+  }
   out->unknowns = ws->n;
   out->rows = ws->m;
   if (ws->n > 0) {
@@ -330,7 +362,7 @@ int hx_mpc_solve(hx_mpc_workspace *ws, hx_mpc_output *out) {
     p.Ccol = ws->Ccol;
     p.d = ws->d;
     p.max_iter = 4 * (ws->n + ws->m);
-    p.tol = (hx_real)0.1 * tol_f;
+    p.tol = (hx_real)0.1 * HX_MPC_CHECK_TOL * tol_min;   /* one tolerance for rows in N and N*m: the tightest */
     space.J = ws->J;
     space.R = ws->R;
     space.u = ws->u;
@@ -355,7 +387,8 @@ int hx_mpc_solve(hx_mpc_workspace *ws, hx_mpc_output *out) {
     for (i = 0; i < ws->m; ++i) {
       const hx_real *c3 = ws->C3 + 3 * i, *f = ws->U + ws->Ccol[i];
       const hx_real slack = c3[0] * f[0] + c3[1] * f[1] + c3[2] * f[2] - ws->d[i];
-      if (!(slack >= -tol_f) || !(ws->y[i] >= 0) || (ws->y[i] > 0 && !(slack <= tol_f))) {
+      const hx_real tol_i = HX_MPC_CHECK_TOL * ws->row_scale[i];
+      if (!(slack >= -tol_i) || !(ws->y[i] >= 0) || (ws->y[i] > 0 && !(slack <= tol_i))) {
         return bad_solve(out, HX_ERR_INACCURATE);
       }
     }

@@ -30,7 +30,10 @@
  * (a swing foot has no unknown; its force is zero):
  *     minimise  sum_k (x_k - x_ref,k)^T W (x_k - x_ref,k) + force_weight |U|^2
  *     subject to, per stance foot and step: the inscribed `sides`-sided friction pyramid of hx_fdp.h,
- *     cos(a_j) f_x + sin(a_j) f_y <= mu cos(pi / sides) f_z (a_j = 2 pi j / sides), and f_min <= f_z <= f_max.
+ *     cos(a_j) f_x + sin(a_j) f_y <= mu cos(pi / sides) f_z (a_j = 2 pi j / sides), and f_min <= f_z <= f_max;
+ *     and, when torque Jacobians are given, the joint torque limits -tau_max <= tau_offset - J_w^T f <= tau_max
+ *     of the leg (J_w = R J_body, the foot's Jacobian in world axes at the measured posture, held over the
+ *     horizon: exact for the first step, an approximation for the later ones).
  * Solved by the dual active-set method of c_runtime/hx_qp.c in the workspace's own arrays.
  */
 
@@ -45,7 +48,8 @@ extern "C" {
 /* Longest horizon the workspace holds (the default is 10 x 30 ms). */
 #define HX_MPC_MAX_STEPS 10
 #define HX_MPC_MAX_N (3 * HX_NUM_LEGS * HX_MPC_MAX_STEPS)
-#define HX_MPC_MAX_M ((HX_FDP_MAX_SIDES + 2) * HX_NUM_LEGS * HX_MPC_MAX_STEPS)
+/* rows per stance foot and step: the pyramid, the two normal bounds, two per joint torque limit */
+#define HX_MPC_MAX_M ((HX_FDP_MAX_SIDES + 2 + 2 * HX_LEG_DOF) * HX_NUM_LEGS * HX_MPC_MAX_STEPS)
 /* Relative tolerance of hx_mpc_solve's HX_OK check (see there). */
 #define HX_MPC_CHECK_TOL 1e-8
 
@@ -92,6 +96,10 @@ typedef struct {
   hx_real mu;                    /* friction coefficient, 0 < mu <= HX_FDP_MU_MAX */
   int sides;                     /* pyramid sides, 3 .. HX_FDP_MAX_SIDES (0 means 4) */
   hx_real f_min, f_max;          /* normal force bounds of a stance foot (N), 0 <= f_min < f_max */
+  const hx_real *torque_jacobians; /* [HX_NUM_LEGS * 3 * HX_LEG_DOF] J_w per leg, row-major 3 x HX_LEG_DOF (m/rad,
+                                    * world axes); NULL: no torque rows */
+  const hx_real *tau_offset;     /* [HX_NUM_JOINTS] torque the joints spend besides the foot force (N*m); NULL: zeros */
+  const hx_real *tau_max;        /* [HX_NUM_JOINTS] limits (N*m, > 0); NULL: the description's */
 } hx_mpc_input;
 
 /* Caller-provided scratch memory: the condensed QP and the solver's arrays (no heap; one per concurrent
@@ -100,6 +108,7 @@ typedef struct {
   int ready;                          /* 1 after a successful hx_mpc_setup */
   int steps, n, m;                    /* horizon, unknowns, inequality rows */
   hx_real f_max, mu;                  /* the setup's, for the check */
+  hx_real row_scale[HX_MPC_MAX_M];    /* each row's tolerance unit (N or N*m) for the check */
   int block_step[HX_NUM_LEGS * HX_MPC_MAX_STEPS], block_foot[HX_NUM_LEGS * HX_MPC_MAX_STEPS];
   hx_real H[HX_MPC_MAX_N * HX_MPC_MAX_N], g[HX_MPC_MAX_N];
   hx_real C3[HX_MPC_MAX_M * 3], d[HX_MPC_MAX_M];
@@ -126,14 +135,16 @@ typedef struct {
  * Build the condensed horizon QP into ws from the model, the measured state, the reference, the
  * contact schedule and the feet. Returns HX_OK; HX_ERR_NULL (also stance or feet NULL); HX_ERR_NONFINITE_INPUT
  * (any input read, model included, not finite); HX_ERR_BAD_PARAMETER (steps, dt, weights < 0,
- * force_weight <= 0, mu, sides, f_min/f_max, mass <= 0, inertia not symmetric positive definite);
+ * force_weight <= 0, mu, sides, f_min/f_max, mass <= 0, inertia not symmetric positive definite, a torque
+ * limit <= 0);
  * HX_ERR_NONFINITE_OUTPUT (extreme inputs overflowed). ws->ready is 1 only after HX_OK.
  */
 int hx_mpc_setup(const hx_mpc_model *model, const hx_mpc_input *in, hx_mpc_workspace *ws);
 
 /*
  * Solve the QP the last hx_mpc_setup built. HX_OK means checked, not assumed: every force is finite,
- * every pyramid facet and normal bound holds within HX_MPC_CHECK_TOL (1 + mu) f_max (N), the multipliers
+ * every pyramid facet and normal bound holds within HX_MPC_CHECK_TOL (1 + mu) f_max (N) and every torque row
+ * within HX_MPC_CHECK_TOL times its scale (1 + tau_max + |tau_offset| + |J column| f_max, N*m), the multipliers
  * are >= 0 and their rows active within that tolerance, and the optimality condition H U + g = C^T y
  * holds within HX_MPC_CHECK_TOL of the sum of its terms' magnitudes, row by row -- so U is the minimiser.
  * Returns HX_OK; HX_ERR_NULL; HX_ERR_BAD_PARAMETER (no successful setup in ws); HX_ERR_SINGULAR (H not

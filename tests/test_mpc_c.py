@@ -257,3 +257,56 @@ def test_extreme_inputs_never_give_a_wrong_ok(quadruped, seed, exponent, which):
         assert _constraints_hold(r.horizon, p, 1e-8 * (1 + p["mu"]) * p["f_max"])
     else:
         assert np.all(r.horizon == 0) and np.all(r.f == 0) and np.all(r.predicted == 0)
+
+
+def test_torque_limits_through_the_stance_jacobians(quadruped):
+    """With torque Jacobians the plan keeps -tau_max <= tau_offset - J_w^T f <= tau_max for every stance foot
+    and step: against DAQP on the NumPy condensing with those rows written here, limits set at 60 % of what
+    the plan without them asks, so that they bind (the test fails if they do not)."""
+    import daqp
+    from hexgen.mpc.horizon import horizon_qp
+    robot, _, lib = quadruped
+    srb = centroidal_model(robot)
+    model = (srb.mass, srb.com, srb.inertia)
+    L, n = robot.num_legs, robot.leg_dof
+    rng = np.random.default_rng(21)
+    for _ in range(8):
+        p, _ = _random_problem(rng)
+        p["stance"] = _schedule("trot", 10, rng)
+        J = rng.uniform(-0.3, 0.3, (L, 3, n))
+        offset = rng.uniform(-1, 1, L * n)
+        free = _plan(lib, model, p)
+        assert free.status == HX_OK
+        asked = np.zeros(L * n)
+        for k in range(10):
+            for i in range(L):
+                if p["stance"][k, i]:
+                    asked[n * i:n * i + n] = np.maximum(asked[n * i:n * i + n], np.abs(offset[n * i:n * i + n] - J[i].T @ free.horizon[k, i]))
+        tau_max = np.maximum(0.6 * asked, 0.5)
+        got = lib.mpc_plan(model, p["x0"], p["x_ref"], p["stance"], p["feet"], p["dt"], p["weights"], p["force_weight"],
+                           p["mu"], p["f_min"], p["f_max"], p["sides"], torque_jacobians=J, tau_offset=offset, tau_max=tau_max)
+        qp = horizon_qp(srb, p["x0"], p["x_ref"], p["stance"], p["feet"], p["dt"], p["weights"], p["force_weight"], p["mu"],
+                        p["f_min"], p["f_max"], p["sides"])
+        rows, rhs = [qp.C], [qp.d]
+        for b, (k, i) in enumerate(qp.blocks):
+            for c in range(n):
+                r = np.zeros(len(qp.g))
+                r[3 * b:3 * b + 3] = J[i][:, c]
+                joint = n * i + c
+                rows += [r[None], -r[None]]
+                rhs += [[offset[joint] - tau_max[joint]], [-offset[joint] - tau_max[joint]]]
+        C, d = np.vstack(rows), np.concatenate(rhs)
+        U, _, flag, _ = daqp.solve(qp.H, qp.g, C, np.full(len(d), 1e30), d, np.zeros(len(d), dtype=np.int32))
+        if flag != 1:
+            assert got.status != HX_OK            # infeasible limits: never a wrong HX_OK
+            continue
+        want = qp.forces(U, L)
+        assert got.status == HX_OK, lib.status_string(got.status)
+        assert np.abs(got.horizon - want).max() <= 1e-8 * np.abs(want).max()
+        slack = C @ U - d
+        assert slack[len(qp.d):].min() < 1e-6 * tau_max.max()       # a torque row binds
+        for k in range(10):
+            for i in range(L):
+                if p["stance"][k, i]:
+                    tau = offset[n * i:n * i + n] - J[i].T @ got.horizon[k, i]
+                    assert np.all(np.abs(tau) <= tau_max[n * i:n * i + n] * (1 + 1e-9))

@@ -7,6 +7,7 @@ piecewise velocity commands like a joystick's. `hexgen simulate ROBOT --scenario
     [body]        stand = { "*.thigh_joint" = "0.8 rad", ... }
     [mpc]         horizon = 10; step = "30 ms"; replan = "10 ms"; weights = [13 numbers]; force_weight = 1e-5
                   mu = 0.6; pyramid_sides = 4; f_min = "5 N"; f_max = "250 N"; integral_gain = 2.0 (1/s)
+                  torque_limits = true (the stance legs' joint limits as rows of the QP)
     [swing]       height = "7 cm"; kp = "500 N/m"; kd = "12 N*s/m"; capture_gain = 1.0
     [control]     rate = "1 kHz"
     [terrain]     kind, amplitude, wavelength, seed (as the static scenarios)
@@ -85,6 +86,7 @@ class DynamicScenario:
     foot_radius: float
     pushes: tuple[Push, ...] = ()
     integral_gain: float = 2.0       # 1/s: the command the MPC is given gains the integral of the speed error
+    torque_limits: bool = True       # the QP keeps the stance legs' torques within their limits (hx_mpc.h)
 
     def with_overrides(self, **changes) -> "DynamicScenario":
         return replace(self, **{k: v for k, v in changes.items() if v is not None})
@@ -107,7 +109,7 @@ _SECTIONS = {
     "gait": (("kind",), ("period", "duty_factor", "stand")),
     "body": ((), ("stand",)),
     "mpc": ((), ("horizon", "step", "replan", "weights", "force_weight", "mu", "pyramid_sides", "f_min", "f_max",
-                 "integral_gain")),
+                 "integral_gain", "torque_limits")),
     "swing": ((), ("height", "kp", "kd", "capture_gain")),
     "control": ((), ("rate",)),
     "terrain": ((), ("kind", "amplitude", "wavelength", "seed")),
@@ -191,9 +193,16 @@ def load_dynamic_scenario(path: str | Path) -> DynamicScenario:
         duration=f("simulation", "duration", "time", positive=True),
         timestep=f("simulation", "timestep", "time", 0.0005, positive=True),
         foot_radius=f("simulation", "foot_radius", "length", 0.02, positive=True), pushes=pushes,
-        integral_gain=number("mpc", "integral_gain", 2.0, 0.0, 50.0))
+        integral_gain=number("mpc", "integral_gain", 2.0, 0.0, 50.0), torque_limits=_flag(rd, t["mpc"], "torque_limits", True))
     check_dynamic_scenario(sc)
     return sc
+
+
+def _flag(rd, table: dict, key: str, default: bool) -> bool:
+    v = table.get(key, default)
+    if not isinstance(v, bool):
+        rd.fail(f"mpc.{key}", f"expected true or false, got {v!r}", f"write {key} = true or {key} = false")
+    return v
 
 
 def _commands(rd, raw) -> tuple[Command, ...]:

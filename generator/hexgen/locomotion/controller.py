@@ -7,6 +7,8 @@ The plan's inputs each replan:
           R com), the world angular velocity, the CoM velocity, -g;
   x_ref   hx_mpc_reference of the command (yaw and position from x0, the commanded CoM height);
   stance  the contact schedule over the horizon (ContactSchedule.plan);
+  torques (with [mpc] torque_limits) each leg's Jacobian in world axes at the measured posture and its own
+          torque (weight and motion, no foot force): the QP keeps tau_offset - J^T f within the limits;
   feet    per step, each stance foot relative to the reference CoM of that step: where it stands now if it
           stays down from now to that step, else its foothold (hx_mpc_foothold: under the hip at mid-stance,
           plus the capture-point term), on the ground.
@@ -57,11 +59,12 @@ class MpcController:
     above the ground (m)."""
 
     def __init__(self, lib, scenario, srb, feet_body, height: float, gravity: float, terrain, groups=None,
-                 record: list | None = None):
+                 record: list | None = None, tau_max=None):
         """record: a list that receives every plan's inputs (dicts of x0, x_ref, stance, feet) -- the
         recorded QPs of benchmarks/mpc_qp_bench.py."""
         self.lib, self.sc, self.srb = lib, scenario, srb
         self.record = record
+        self.tau_max = None if tau_max is None else np.asarray(tau_max, float)
         self.L = len(feet_body)
         self.feet_body = np.asarray(feet_body, float)
         self.hips = self.feet_body.copy()
@@ -115,7 +118,7 @@ class MpcController:
         self._integrate(t, (vx, vy, yaw_rate), v, w, c, sn)
         if self.count % self.replan_every == 0:
             cmd = (vx + self.bias[0], vy + self.bias[1], yaw_rate + self.bias[2])
-            self._replan(t, rpy, com, w, v, cmd, v_cmd, on, ground_feet, R)
+            self._replan(t, rpy, com, w, v, cmd, v_cmd, on, ground_feet, R, s)
         self.count += 1
         swing_start = self.liftoff + [0.0, 0.0, self.sc.foot_radius]     # the description's foot point: the sphere's centre
         swing_end = self.foothold + [0.0, 0.0, self.sc.foot_radius]
@@ -140,7 +143,17 @@ class MpcController:
         bound = 0.5 * np.abs(cmd) + 0.2
         self.bias = np.clip(self.bias, -bound, bound)
 
-    def _replan(self, t, rpy, com, w, v, cmd, v_cmd, on, ground_feet, R):
+    def _torque_rows(self, s, R):
+        """(J_w per leg (L, 3, dof) in world axes, tau_offset (the legs' own torques: their weight and motion,
+        the generated inverse dynamics with no foot force), tau_max) for the QP's torque-limit rows."""
+        n = len(s.q) // self.L
+        g_b = R.T @ [0.0, 0.0, -self.g]
+        J = np.array([R @ self.lib.leg_jacobian(j, s.q[n * j:n * j + n]) for j in range(self.L)])
+        offset = np.concatenate([self.lib.leg_inverse_dynamics(j, s.q[n * j:n * j + n], s.qd[n * j:n * j + n], np.zeros(n),
+                                                               g_b, np.zeros(3)) for j in range(self.L)])
+        return J, offset, self.tau_max
+
+    def _replan(self, t, rpy, com, w, v, cmd, v_cmd, on, ground_feet, R, s):
         sc, N, dt = self.sc, self.sc.horizon, self.sc.mpc_step
         x0 = np.concatenate([rpy, com, w, v, [-self.g]])
         status, ref = self.lib.mpc_reference(np.concatenate([[0.0, 0.0, rpy[2]], com, np.zeros(7)]),
@@ -158,8 +171,9 @@ class MpcController:
                     feet[k, j] = (ground_feet[j] if stays else self.foothold_ahead(j, k, t, com, R, v, v_cmd)) - ref[k, 3:6]
         if self.record is not None:
             self.record.append({"x0": x0, "x_ref": ref, "stance": sched, "feet": feet})
+        torque = self._torque_rows(s, R) if sc.torque_limits else (None, None, None)
         r = self.lib.mpc_plan(self.srb, x0, ref, sched, feet, dt, sc.weights, sc.force_weight, sc.mu_plan, sc.f_min,
-                              sc.f_max, sc.pyramid_sides)
+                              sc.f_max, sc.pyramid_sides, *torque)
         self.plans += 1
         if r.status == HX_OK:
             self.plan = Plan(r.status, r.f, r.horizon, sched, r.iterations)

@@ -53,7 +53,8 @@ def run_dynamic(robot: Robot, scenario, folder: Path, say=lambda m: None, contro
     terrain = Terrain(scenario.terrain, scenario.terrain_amplitude, scenario.terrain_wavelength, scenario.seed,
                       centre=(0.5 * reach, 0.0), direction=(1.0, 0.0), half_length=0.5 * reach + 1.5)
     g = float(robot.gravity)
-    ctl = MpcController(lib, scenario, srb, feet_b, height, g, terrain, groups, record)
+    tau_max = np.array([float(jt.torque_max) for leg in robot.legs for jt in leg.model.joints])
+    ctl = MpcController(lib, scenario, srb, feet_b, height, g, terrain, groups, record, tau_max)
     say(f"MuJoCo plant ({'original URDF' if robot.urdf is not None else 'hexgen MJCF'}), {scenario.terrain} terrain")
     plant = make_mujoco_plant(robot, terrain, scenario.timestep, scenario.foot_radius)
     plant.reset(q_stand, np.array([0.0, 0.0, height + terrain.height(0.0, 0.0)]))
@@ -61,7 +62,6 @@ def run_dynamic(robot: Robot, scenario, folder: Path, say=lambda m: None, contro
     frames, next_frame = [], 0.0
     period = 1.0 / scenario.control_rate
     steps = int(round(scenario.duration / period))
-    tau_max = np.array([float(jt.torque_max) for leg in robot.legs for jt in leg.model.joints])
     rows = {k: [] for k in ("t", "com", "com_v", "rpy", "omega", "v_cmd", "yaw_rate_cmd", "q", "tau", "stance", "f_plan",
                             "f_meas", "slide", "mpc_status", "mpc_iterations", "saturated", "ground")}
     pushes = sorted(scenario.pushes, key=lambda p: p.at)

@@ -40,7 +40,8 @@ def _structs(legs: int, real):
     class Input(ctypes.Structure):
         _fields_ = [("steps", ctypes.c_int), ("dt", real), ("x0", ptr), ("x_ref", ptr),
                     ("stance", ctypes.POINTER(ctypes.c_ubyte)), ("feet", ptr), ("weights", ptr),
-                    ("force_weight", real), ("mu", real), ("sides", ctypes.c_int), ("f_min", real), ("f_max", real)]
+                    ("force_weight", real), ("mu", real), ("sides", ctypes.c_int), ("f_min", real), ("f_max", real),
+                    ("torque_jacobians", ptr), ("tau_offset", ptr), ("tau_max", ptr)]
 
     class Output(ctypes.Structure):
         _fields_ = [("f", real * (3 * legs)), ("horizon", real * (MAX_STEPS * legs * 3)),
@@ -110,9 +111,11 @@ class MpcCalls:
         return status, out.reshape(-1, STATE)
 
     def mpc_plan(self, model, x0, x_ref, stance, feet, dt: float, weights, force_weight: float, mu: float,
-                 f_min: float, f_max: float, sides: int = 4) -> MpcResult:
+                 f_min: float, f_max: float, sides: int = 4, torque_jacobians=None, tau_offset=None,
+                 tau_max=None) -> MpcResult:
         """hx_mpc_setup then hx_mpc_solve. model: (mass, com, inertia) as mpc_stand_model returns it;
-        x_ref (N, 13); stance (N, L) of 0/1; feet (N, L, 3) relative to the CoM, world axes."""
+        x_ref (N, 13); stance (N, L) of 0/1; feet (N, L, 3) relative to the CoM, world axes; torque_jacobians
+        (L, 3, dof) world axes for the torque-limit rows (None: none), tau_offset, tau_max (L * dof)."""
         self._need_mpc()
         mass, com, inertia = model
         L = self.num_legs
@@ -122,13 +125,15 @@ class MpcCalls:
                                   (self._real * 9)(*np.asarray(inertia, float).reshape(9)))
         arrays = {"x0": self._vector(x0, STATE), "x_ref": self._vector(x_ref, N * STATE),
                   "feet": self._vector(feet, N * L * 3), "weights": self._vector(weights, STATE)}
+        torque = [self._vector(v, size) for v, size in ((torque_jacobians, L * 3 * self.leg_dof),
+                                                         (tau_offset, self.num_joints), (tau_max, self.num_joints))]
         on = np.ascontiguousarray(np.asarray(stance, dtype=np.uint8).reshape(-1))
         if on.size != N * L:
             raise ValueError(f"stance: expected {N * L} values, got {on.size}")
         ptr = {k: v.ctypes.data_as(self._ptr) for k, v in arrays.items()}
         inp = self._mpc_input(N, float(dt), ptr["x0"], ptr["x_ref"], on.ctypes.data_as(ctypes.POINTER(ctypes.c_ubyte)),
                               ptr["feet"], ptr["weights"], float(force_weight), float(mu), int(sides), float(f_min),
-                              float(f_max))
+                              float(f_max), *[None if a is None else a.ctypes.data_as(self._ptr) for a in torque])
         out = self._mpc_output()
         status = self._lib.hx_mpc_setup(ctypes.byref(c_model), ctypes.byref(inp), self._mpc_work)
         if status == 0:
