@@ -58,7 +58,14 @@ def run_dynamic(robot: Robot, scenario, folder: Path, say=lambda m: None, contro
     say(f"MuJoCo plant ({'original URDF' if robot.urdf is not None else 'hexgen MJCF'}), {scenario.terrain} terrain")
     plant = make_mujoco_plant(robot, terrain, scenario.timestep, scenario.foot_radius)
     plant.reset(q_stand, np.array([0.0, 0.0, height + terrain.height(0.0, 0.0)]))
-    renderer = plant.renderer() if animate_fps > 0 else None
+    renderer, animation = None, "not requested"
+    if animate_fps > 0:
+        try:
+            renderer = plant.renderer()
+            animation = f"{animate_fps:g} frames per simulated second"
+        except Exception as e:   # no off-screen GL on this machine: the run goes on without frames
+            animation = f"not rendered: {e} (set MUJOCO_GL=osmesa and install libosmesa6)"
+            say(f"animation {animation}")
     frames, next_frame = [], 0.0
     period = 1.0 / scenario.control_rate
     steps = int(round(scenario.duration / period))
@@ -99,6 +106,8 @@ def run_dynamic(robot: Robot, scenario, folder: Path, say=lambda m: None, contro
         if com[2] - ground < FALLEN * ctl.com_height:
             outcome, message = "fell", f"the CoM came down to {com[2] - ground:.3f} m above the ground at t = {t:.2f} s"
             break
+    if renderer is not None:
+        renderer[0].close()     # now, while the GL context exists (at exit its finaliser fails on OSMesa)
     seconds = time.perf_counter() - wall
     log = {k: np.array(v) for k, v in rows.items()}
     info = {"robot": robot.name, "gait": ctl.gait.name, "duration": scenario.duration, "period": period,
@@ -107,7 +116,7 @@ def run_dynamic(robot: Robot, scenario, folder: Path, say=lambda m: None, contro
             "plans": ctl.plans, "plan_failures": ctl.failures, "terrain": scenario.terrain, "wall_seconds": seconds,
             "real_time_factor": (len(log["t"]) * period) / seconds if seconds > 0 else 0.0,
             "mass": srb[0], "pushes": [{"at": p.at, "dv": list(p.dv)} for p in scenario.pushes],
-            "plant_note": lumping_note(robot), "animation_fps": animate_fps,
+            "plant_note": lumping_note(robot), "animation_fps": animate_fps, "animation": animation,
             "commands": [{"at": c.at, "vx": c.vx, "vy": c.vy, "yaw_rate": c.yaw_rate, "ramp": c.ramp, "stand": c.stand}
                          for c in scenario.commands]}
     return DynamicRunResult(outcome, message, log, info, frames)
