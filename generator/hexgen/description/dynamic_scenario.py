@@ -9,6 +9,8 @@ piecewise velocity commands like a joystick's. `hexgen simulate ROBOT --scenario
                   mu = 0.6; pyramid_sides = 4; f_min = "5 N"; f_max = "250 N"; integral_gain = 2.0 (1/s)
                   torque_limits = true (the stance legs' joint limits as rows of the QP)
     [swing]       height = "7 cm"; kp = "500 N/m"; kd = "12 N*s/m"; capture_gain = 1.0
+                  stance_width = "4 cm", stance_length = "10 cm" (footholds left/right of the centre line and
+                  ahead/behind the CoM; default: under the hips -- a pace needs them narrow, a bound short)
     [control]     rate = "1 kHz"
     [terrain]     kind, amplitude, wavelength, seed (as the static scenarios)
     [simulation]  duration = "6 s"; timestep = "0.5 ms"; foot_radius = "2 cm"
@@ -87,6 +89,8 @@ class DynamicScenario:
     pushes: tuple[Push, ...] = ()
     integral_gain: float = 2.0       # 1/s: the command the MPC is given gains the integral of the speed error
     torque_limits: bool = True       # the QP keeps the stance legs' torques within their limits (hx_mpc.h)
+    stance_width: float | None = None   # m: footholds this far left and right of the body's centre line (None: under the hips)
+    stance_length: float | None = None  # m: footholds this far ahead of and behind the CoM (None: under the hips)
 
     def with_overrides(self, **changes) -> "DynamicScenario":
         return replace(self, **{k: v for k, v in changes.items() if v is not None})
@@ -110,7 +114,7 @@ _SECTIONS = {
     "body": ((), ("stand",)),
     "mpc": ((), ("horizon", "step", "replan", "weights", "force_weight", "mu", "pyramid_sides", "f_min", "f_max",
                  "integral_gain", "torque_limits")),
-    "swing": ((), ("height", "kp", "kd", "capture_gain")),
+    "swing": ((), ("height", "kp", "kd", "capture_gain", "stance_width", "stance_length")),
     "control": ((), ("rate",)),
     "terrain": ((), ("kind", "amplitude", "wavelength", "seed")),
     "simulation": (("duration",), ("timestep", "foot_radius")),
@@ -193,7 +197,9 @@ def load_dynamic_scenario(path: str | Path) -> DynamicScenario:
         duration=f("simulation", "duration", "time", positive=True),
         timestep=f("simulation", "timestep", "time", 0.0005, positive=True),
         foot_radius=f("simulation", "foot_radius", "length", 0.02, positive=True), pushes=pushes,
-        integral_gain=number("mpc", "integral_gain", 2.0, 0.0, 50.0), torque_limits=_flag(rd, t["mpc"], "torque_limits", True))
+        integral_gain=number("mpc", "integral_gain", 2.0, 0.0, 50.0), torque_limits=_flag(rd, t["mpc"], "torque_limits", True),
+        stance_width=f("swing", "stance_width", "length", None, nonnegative=True),
+        stance_length=f("swing", "stance_length", "length", None, nonnegative=True))
     check_dynamic_scenario(sc)
     return sc
 

@@ -69,6 +69,13 @@ class MpcController:
         self.feet_body = np.asarray(feet_body, float)
         self.hips = self.feet_body.copy()
         self.hips[:, 2] = 0.0                       # above the foot, at the body origin's height
+        # a pace's feet near the centre line, a bound's near the CoM: a one-sided support's roll (pitch) impulse
+        # is m g x lever x stance time, which no force can balance with the feet under the hips (docs/mpc.md)
+        if scenario.stance_width is not None:
+            self.hips[:, 1] = np.sign(self.hips[:, 1]) * scenario.stance_width
+        if scenario.stance_length is not None:
+            com_x = float(srb[1][0])
+            self.hips[:, 0] = com_x + np.sign(self.hips[:, 0] - com_x) * scenario.stance_length
         self.g, self.terrain = float(gravity), terrain
         self.com_height = height + float(srb[1][2])  # the CoM above the ground at the stand posture
         gait = dynamic_gait(scenario.gait, feet_body, groups, scenario.period, scenario.duty_factor)
