@@ -36,7 +36,7 @@ def static_gait_refusal(robot: Robot, scenario) -> str | None:
     sideways over the support triangle: the sway every gait but the hexapod's tripod plans."""
     if robot.num_legs < 3:
         return (f"{robot.name} has {robot.num_legs} legs: a static gait keeps three feet on the ground while others "
-                "swing, so it needs at least four (hexgen has no balancing, dynamic gait yet); nothing in the "
+                "swing, so it needs at least four (and hexgen's dynamic gaits on the MPC need four or six legs too); nothing in the "
                 "scenario can change that")
     planar = [leg.name for leg in robot.legs
               if all(abs(math.sin(jt.alpha.radians)) < 1e-9 and abs(math.sin(jt.beta.radians)) < 1e-9 for jt in leg.model.joints[1:])]
@@ -44,7 +44,8 @@ def static_gait_refusal(robot: Robot, scenario) -> str | None:
         return (f"the legs {', '.join(planar)} of {robot.name} have parallel joint axes only ({robot.leg_dof} joints: "
                 f"hip and knee), so each moves its foot in one plane and cannot carry the body sideways over the "
                 f"support triangle, the sway a {scenario.gait} gait plans; no step height, path or body height changes "
-                "that: static gaits cannot move this robot (hexgen has no dynamic gait yet)")
+                "that: static gaits cannot move this robot. A dynamic gait on the MPC can: a bound (its front and rear "
+                "pairs hold the roll), e.g. configs/bound_solo8.toml with your robot's stand posture")
     return None
 
 
