@@ -21,7 +21,10 @@ def run(*args, check=True):
 def test_generate_build_verify(tmp_path):
     gen = tmp_path / "gen"
     proc = run("generate", QUADRUPED, "-o", gen)
-    assert "deriving leg model" in proc.stderr and "wrote 14 files" in proc.stderr
+    from hexgen.emit.render import OUTPUTS
+    written = sorted(p.name for p in gen.iterdir())
+    assert "deriving leg model" in proc.stderr and f"wrote {len(written)} files" in proc.stderr
+    assert written == sorted([*OUTPUTS, "hexgen.json"])
     run("build", gen, "-o", tmp_path / "lib")
     assert (tmp_path / "lib" / "libhexgen.a").exists() and (tmp_path / "lib" / "libhexgen.so").exists()
     proc = run("verify", QUADRUPED, "--generated", gen, "--samples", "5", "--json", tmp_path / "v.json")
