@@ -12,16 +12,10 @@
 
 #include "hx_mpc_legs.h"
 #include "hx_fdp.h"
+#include "hx_runtime.h"
 
-static int finite3(const hx_real *v) { return v[0] - v[0] == 0 && v[1] - v[1] == 0 && v[2] - v[2] == 0; }
-
-static int finite_n(const hx_real *v, int n) {
-  int i;
-  for (i = 0; i < n; ++i) {
-    if (!(v[i] - v[i] == 0)) return 0;
-  }
-  return 1;
-}
+static int finite3(const hx_real *v) { return hx_rt_all_finite(v, 3); }
+#define finite_n hx_rt_all_finite
 
 int hx_mpc_swing_point(const hx_real start[3], const hx_real end[3], hx_real s, hx_real height, hx_real p[3],
                        hx_real dp[3]) {

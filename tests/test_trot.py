@@ -123,3 +123,14 @@ def test_bad_dynamic_scenarios_are_refused_naming_file_field_and_fix(tmp_path, c
         load_dynamic_scenario(path)
     message = str(e.value)
     assert f"field '{field}'" in message and "fix:" in message and str(path) in message and "Traceback" not in message
+
+
+def test_a_gait_the_robot_cannot_walk_is_refused_before_anything_is_built(tmp_path):
+    """The hexapod paces? No: its dynamic gait is the tripod trot; said in one line, nothing built or written."""
+    from hexgen.description import load_robot
+    robot = load_robot(CONFIGS / "hexapod_paper.toml")
+    scenario = load_dynamic_scenario(CONFIGS / "trot_paper.toml").with_overrides(gait="pace")
+    with pytest.raises(DescriptionError) as e:
+        run_dynamic(robot, scenario, tmp_path / "out")
+    assert "field 'gait.kind'" in str(e.value) and "tripods" in str(e.value)
+    assert not (tmp_path / "out").exists()

@@ -42,6 +42,7 @@ OUTPUTS = {
     "hx_regressor.c": "hx_regressor.c.j2",
     "hx_mpc.h": "hx_mpc.h.j2",
     "hx_mpc.c": "hx_mpc.c.j2",
+    "hx_mpc_solve.c": "hx_mpc_solve.c.j2",
     "hx_mpc_legs.h": "hx_mpc_legs.h.j2",
     "hx_mpc_legs.c": "hx_mpc_legs.c.j2",
     "sources.mk": "sources.mk.j2",
@@ -282,7 +283,8 @@ _WHAT = {
     "hx_regressor.h": "base-parameter regressor API (identification)",
     "hx_regressor.c": "base-parameter regressors: checks, frames, the description's base parameters",
     "hx_mpc.h": "convex MPC on the single-rigid-body model (API, world frame)",
-    "hx_mpc.c": "convex MPC: the stand model, the condensed horizon QP, its solve and check",
+    "hx_mpc.c": "convex MPC: the stand model, the reference, the condensed horizon QP",
+    "hx_mpc_solve.c": "convex MPC: the horizon QP's solve and its HX_OK check",
     "hx_mpc_legs.h": "stance and swing legs under the MPC's plan (API)",
     "hx_mpc_legs.c": "stance and swing legs: inverse dynamics under the planned force, swing trajectory, foothold", "sources.mk": "file list for c_runtime/Makefile", "REPORT.md": "report",
 }

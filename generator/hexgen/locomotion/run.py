@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..description.errors import DescriptionError
 from ..description.model import Robot
 from ..emit.centroidal import centroidal_model
 from ..simulate.plant_urdf import lumping_note, make_mujoco_plant
@@ -37,11 +38,15 @@ def run_dynamic(robot: Robot, scenario, folder: Path, say=lambda m: None, contro
     mpc_status (-1 between plans), mpc_iterations; saturated (mask); ground (the terrain under the CoM).
     record: a list that receives every plan's inputs (MpcController)."""
     folder = Path(folder)
-    q_stand = stand_pose(robot, scenario.stand, scenario.source)
+    L, n = robot.num_legs, robot.leg_dof
+    if L not in (4, 6) or (L == 6 and scenario.gait != "trot"):
+        raise DescriptionError(scenario.source, "gait.kind", f"a {scenario.gait} on {robot.name}'s {L} legs is not "
+                               "a gait hexgen's MPC walks (quadrupeds: trot, pace, bound; hexapods: trot, on the "
+                               "tripods)", "pick a gait of that list, or a static gait (configs/crawl_*.toml)")
+    q_stand = stand_pose(robot, scenario.stand, scenario.source)   # a bad posture is said before minutes of building
     lib = controller_lib or build_library(robot, folder / "controller", say)
     if not getattr(lib, "has_mpc", False):
         raise RuntimeError("the controller library has no hx_mpc_* functions: regenerate it")
-    L, n = robot.num_legs, robot.leg_dof
     groups = gait_groups(robot, scenario.source) if L == 6 else None
     say("the single-rigid-body model at the stand posture (composite inertia, legs included)")
     srb_model = centroidal_model(robot, q_stand)
@@ -54,7 +59,11 @@ def run_dynamic(robot: Robot, scenario, folder: Path, say=lambda m: None, contro
                       centre=(0.5 * reach, 0.0), direction=(1.0, 0.0), half_length=0.5 * reach + 1.5)
     g = float(robot.gravity)
     tau_max = np.array([float(jt.torque_max) for leg in robot.legs for jt in leg.model.joints])
-    ctl = MpcController(lib, scenario, srb, feet_b, height, g, terrain, groups, record, tau_max)
+    try:
+        ctl = MpcController(lib, scenario, srb, feet_b, height, g, terrain, groups, record, tau_max)
+    except ValueError as e:       # the feet do not tell front from back and left from right
+        raise DescriptionError(scenario.source, "gait.kind", str(e), "stand the robot with two feet in front and "
+                               "two on the left ([body] stand), or use a static gait") from None
     say(f"MuJoCo plant ({'original URDF' if robot.urdf is not None else 'hexgen MJCF'}), {scenario.terrain} terrain")
     plant = make_mujoco_plant(robot, terrain, scenario.timestep, scenario.foot_radius)
     plant.reset(q_stand, np.array([0.0, 0.0, height + terrain.height(0.0, 0.0)]))
