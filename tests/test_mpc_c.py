@@ -310,3 +310,70 @@ def test_torque_limits_through_the_stance_jacobians(quadruped):
                 if p["stance"][k, i]:
                     tau = offset[n * i:n * i + n] - J[i].T @ got.horizon[k, i]
                     assert np.all(np.abs(tau) <= tau_max[n * i:n * i + n] * (1 + 1e-9))
+
+
+def _rotation(rng):
+    a, b, c = rng.uniform(-0.3, 0.3, 3)
+    Rx = np.array([[1, 0, 0], [0, np.cos(a), -np.sin(a)], [0, np.sin(a), np.cos(a)]])
+    Ry = np.array([[np.cos(b), 0, np.sin(b)], [0, 1, 0], [-np.sin(b), 0, np.cos(b)]])
+    Rz = np.array([[np.cos(c), -np.sin(c), 0], [np.sin(c), np.cos(c), 0], [0, 0, 1]])
+    return Rz @ Ry @ Rx
+
+
+def test_the_legs_step_against_the_numpy_newton_euler(paper):
+    """hx_mpc_legs_step: a stance leg's torque is the NumPy Newton-Euler's inverse dynamics under the planned force
+    (rotated into the body frame, gravity too); a swing leg's is J^T (kp (p_d - p) + kd (v_d - v)) plus the same
+    with no force, p_d and v_d from the swing trajectory written here (smooth step, 16 s^2 (1-s)^2 lift) relative to
+    the moving body; torques clamped at the limits with the leg flagged. References share no code with the C."""
+    from hexgen.check.reference import LegReference
+    from hexgen.mpc.gait import swing_point
+    robot, _, lib = paper
+    L, n = robot.num_legs, robot.leg_dof
+    refs = [LegReference(leg) for leg in robot.legs]
+    limits = np.array([float(jt.torque_max) for leg in robot.legs for jt in leg.model.joints])
+    rng = np.random.default_rng(8)
+    for _ in range(10):
+        q = stand_angles(robot) + rng.uniform(-0.2, 0.2, L * n)
+        qd = rng.uniform(-1, 1, L * n)
+        R, p_body, v_body, w = _rotation(rng), rng.uniform(-1, 1, 3), rng.uniform(-0.5, 0.5, 3), rng.uniform(-0.5, 0.5, 3)
+        f = rng.uniform(-3, 3, (L, 3)) + [0, 0, 15]
+        stance = rng.uniform(size=L) < 0.5
+        start, end = rng.uniform(-0.5, 0.5, (L, 3)), rng.uniform(-0.5, 0.5, (L, 3))
+        phase = rng.uniform(0, 1, L)
+        kp, kd, T, h = 300.0, 8.0, 0.2, 0.04
+        r = lib.mpc_legs_step(q, qd, R, p_body, v_body, w, f, stance, start, end, phase, T, h, kp, kd, 9.81,
+                              tau_max=limits * 100)
+        assert r.status == HX_OK and r.saturated_mask == 0
+        g_b = R.T @ [0, 0, -9.81]
+        for j in range(L):
+            s = slice(n * j, n * j + n)
+            if stance[j]:
+                want = refs[j].inverse_dynamics(q[s], qd[s], np.zeros(n), g_b, R.T @ f[j])
+            else:
+                p_w, dp = swing_point(start[j], end[j], phase[j], h)
+                rel = p_w - p_body
+                v_des = R.T @ (dp / T - v_body - np.cross(w, rel))
+                J = refs[j].jacobian(q[s])
+                force = kp * (R.T @ rel - refs[j].fk(q[s])) + kd * (v_des - J @ qd[s])
+                want = J.T @ force + refs[j].inverse_dynamics(q[s], qd[s], np.zeros(n), g_b, np.zeros(3))
+            assert np.abs(r.tau[s] - want).max() <= 1e-9 * (1 + np.abs(want).max())
+        clamped = lib.mpc_legs_step(q, qd, R, p_body, v_body, w, f * 100, stance, start, end, phase, T, h, kp, kd, 9.81)
+        assert clamped.status == HX_OK and np.all(np.abs(clamped.tau) <= limits)
+        assert clamped.saturated_mask != 0
+    # refused inputs: zeroed outputs
+    args = [q, qd, R, p_body, v_body, w, f, stance, start, end, phase, T, h, kp, kd, 9.81]
+    for k, bad in ((0, np.nan), (6, np.inf), (11, 0.0), (13, -1.0), (15, 0.0)):
+        a = list(args)
+        a[k] = np.full_like(np.asarray(a[k], float), bad) if np.ndim(a[k]) else bad
+        a[7] = np.ones(L, bool) if k == 6 else np.zeros(L, bool)   # forces are read for stance legs, swing inputs for swing legs
+        res = lib.mpc_legs_step(*a)
+        assert res.status != HX_OK and np.all(res.tau == 0), (k, res.status)
+    # the swing point and the foothold against hexgen.mpc.gait (NumPy)
+    from hexgen.mpc.gait import raibert_foothold
+    for s in (0.0, 0.3, 0.77, 1.0, 1.5):
+        status, p, dp = lib.mpc_swing_point(start[0], end[0], s, 0.05)
+        want_p, want_dp = swing_point(start[0], end[0], s, 0.05)
+        assert status == HX_OK and np.allclose(p, want_p, atol=1e-15) and np.allclose(dp, want_dp if s <= 1 else dp, atol=1e-14)
+    status, p = lib.mpc_foothold([0.2, 0.1, 0.3], [0.5, 0.1, 0], [0.6, 0, 0], 0.15, 0.3, 9.81, 1.0, 0.0)
+    assert status == HX_OK and np.allclose(p, raibert_foothold([0.2, 0.1, 0.3], [0.5, 0.1, 0], [0.6, 0, 0], 0.15, 0.3))
+    assert lib.mpc_foothold([0, 0, 0], [0, 0, 0], [0, 0, 0], 0.15, -0.3)[0] == HX_ERR_BAD_PARAMETER

@@ -134,3 +134,23 @@ def test_a_gait_the_robot_cannot_walk_is_refused_before_anything_is_built(tmp_pa
         run_dynamic(robot, scenario, tmp_path / "out")
     assert "field 'gait.kind'" in str(e.value) and "tripods" in str(e.value)
     assert not (tmp_path / "out").exists()
+
+
+def test_the_cli_refuses_a_bad_dynamic_run_and_keeps_the_users_files(tmp_path):
+    """`hexgen simulate` with a trot scenario it cannot run: exit 2, one line naming the file and field, the
+    user's file in the output folder kept and nothing else left there."""
+    import subprocess
+    import sys
+    from conftest import hexgen_cli_env
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    scenario = tmp_path / "pace_hexapod.toml"
+    scenario.write_text((CONFIGS / "trot_paper.toml").read_text().replace('kind = "trot"', 'kind = "pace"'))
+    for extra, field in (([], "gait.kind"), (["--plant", "model"], "gait.kind")):
+        proc = subprocess.run([sys.executable, "-m", "hexgen.cli", "simulate", str(CONFIGS / "hexapod_paper.toml"),
+                               "--scenario", str(scenario if not extra else CONFIGS / "trot_paper.toml"), "-o", str(out),
+                               *extra], capture_output=True, text=True, env=hexgen_cli_env())
+        assert proc.returncode == 2, proc.stderr
+        assert field in proc.stderr and "Traceback" not in proc.stderr and "internal error" not in proc.stderr
+        assert sorted(p.name for p in out.iterdir()) == ["notes.txt"]
