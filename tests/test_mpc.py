@@ -116,9 +116,12 @@ def _trot(N=10, half=5):
     return stance
 
 
-def _uncondensed_forces(model, x0, ref, stance, feet, dt, weights, force_weight, mu, f_min, f_max, sides=4):
+def _uncondensed_forces(model, x0, ref, stance, feet, dt, weights, force_weight, mu, f_min, f_max, sides=4,
+                        torque=None):
     """(N, L, 3): the optimum of the problem with every state an unknown and the dynamics as equalities
-    (rows written here, not hexgen.mpc.horizon's), swing forces fixed at 0, solved by clarabel at 1e-11."""
+    (rows written here, not hexgen.mpc.horizon's), swing forces fixed at 0, solved by clarabel at 1e-11.
+    torque: (J_w (L, 3, dof), tau_offset, tau_max) adds -tau_max <= tau_offset - J_w^T f <= tau_max per stance
+    foot and step."""
     import qpsolvers
     opts = {"tol_gap_abs": 1e-11, "tol_gap_rel": 1e-11, "tol_feas": 1e-11, "tol_ktratio": 1e-9}
     N, L = stance.shape
@@ -157,6 +160,15 @@ def _uncondensed_forces(model, x0, ref, stance, feet, dt, weights, force_weight,
                     r = np.zeros(nx + nu)
                     r[c + 2] = sign
                     G.append(r), h.append(bound)
+                if torque is not None and torque[0] is not None:     # J_w^T f within offset -+ limit
+                    J, offset, limit = (np.asarray(a, float) for a in torque)
+                    dof = J.shape[2]
+                    for col in range(dof):
+                        joint = dof * i + col
+                        for sign in (1, -1):
+                            r = np.zeros(nx + nu)
+                            r[c:c + 3] = sign * J[i][:, col]
+                            G.append(r), h.append(limit[joint] + sign * offset[joint])
     z = qpsolvers.solve_qp(P, q, np.array(G) if G else None, np.array(h) if h else None, np.vstack(Aeq),
                            np.concatenate(beq), solver="clarabel", **opts)
     return z[nx:].reshape(N, L, 3)

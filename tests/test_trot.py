@@ -23,7 +23,10 @@ CONFIGS = Path(__file__).resolve().parents[1] / "configs"
 def a1_trot(a1, tmp_path_factory):
     robot, _, lib = a1
     scenario = load_dynamic_scenario(CONFIGS / "trot_a1.toml").with_overrides(duration=3.0)
-    return robot, scenario, run_dynamic(robot, scenario, tmp_path_factory.mktemp("trot"), controller_lib=lib)
+    record: list = []
+    result = run_dynamic(robot, scenario, tmp_path_factory.mktemp("trot"), controller_lib=lib, record=record)
+    result.record = record
+    return robot, scenario, result
 
 
 def test_a1_trots_at_the_commanded_speed(a1_trot):
@@ -50,6 +53,24 @@ def test_a1_trots_at_the_commanded_speed(a1_trot):
     # torques within the URDF's efforts
     limits = np.array([float(jt.torque_max) for leg in robot.legs for jt in leg.model.joints])
     assert np.all(np.abs(log["tau"]) <= limits * (1 + 1e-12))
+
+
+def test_the_recorded_plans_are_the_optimum_of_the_uncondensed_problem(a1_trot):
+    """20 of the trot's 300 plans (standing, in place, accelerating), torque rows included, against clarabel on the
+    problem with the states as unknowns (tests/test_mpc.py's rows): the recorded QPs of the issue's item 7."""
+    from hexgen.emit.centroidal import centroidal_model
+    from hexgen.simulate.setup import stand_pose
+    from test_mpc import _uncondensed_forces
+    robot, sc, result = a1_trot
+    srb = centroidal_model(robot, stand_pose(robot, sc.stand, sc.source))
+    plans = result.record
+    assert len(plans) == 300 and all(p["status"] == 0 for p in plans) and plans[0]["torque"][0] is not None
+    worst = 0.0
+    for p in plans[::15]:
+        want = _uncondensed_forces(srb, p["x0"], p["x_ref"], p["stance"], p["feet"], sc.mpc_step, np.array(sc.weights),
+                                   sc.force_weight, sc.mu_plan, sc.f_min, sc.f_max, sc.pyramid_sides, torque=p["torque"])
+        worst = max(worst, float(np.abs(p["f"] - want).max() / np.abs(want).max()))
+    assert worst <= 1e-5, worst
 
 
 def test_the_feet_carry_the_weight_and_do_not_slip(a1_trot):

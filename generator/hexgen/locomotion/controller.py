@@ -60,8 +60,9 @@ class MpcController:
 
     def __init__(self, lib, scenario, srb, feet_body, height: float, gravity: float, terrain, groups=None,
                  record: list | None = None, tau_max=None):
-        """record: a list that receives every plan's inputs (dicts of x0, x_ref, stance, feet) -- the
-        recorded QPs of benchmarks/mpc_qp_bench.py."""
+        """record: a list that receives every plan's inputs (dicts of x0, x_ref, stance, feet, torque: the
+        torque rows' (J_w, tau_offset, tau_max) or Nones) and its result (f: the horizon's forces, status) -- the
+        recorded QPs of benchmarks/mpc_qp_bench.py and tests/test_trot.py."""
         self.lib, self.sc, self.srb = lib, scenario, srb
         self.record = record
         self.tau_max = None if tau_max is None else np.asarray(tau_max, float)
@@ -176,11 +177,12 @@ class MpcController:
                 stays = stays and sched[k, j]
                 if sched[k, j]:
                     feet[k, j] = (ground_feet[j] if stays else self.foothold_ahead(j, k, t, com, R, v, v_cmd)) - ref[k, 3:6]
-        if self.record is not None:
-            self.record.append({"x0": x0, "x_ref": ref, "stance": sched, "feet": feet})
         torque = self._torque_rows(s, R) if sc.torque_limits else (None, None, None)
         r = self.lib.mpc_plan(self.srb, x0, ref, sched, feet, dt, sc.weights, sc.force_weight, sc.mu_plan, sc.f_min,
                               sc.f_max, sc.pyramid_sides, *torque)
+        if self.record is not None:
+            self.record.append({"x0": x0, "x_ref": ref, "stance": sched, "feet": feet, "torque": torque,
+                                "f": r.horizon, "status": r.status})
         self.plans += 1
         if r.status == HX_OK:
             self.plan = Plan(r.status, r.f, r.horizon, sched, r.iterations)
