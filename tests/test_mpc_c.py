@@ -23,7 +23,7 @@ from hexgen.toolchain.model import build_model
 from conftest import QUADRUPED
 from test_mpc import _uncondensed_forces
 
-HX_OK, HX_ERR_NULL, HX_ERR_NONFINITE_INPUT, HX_ERR_BAD_PARAMETER = 0, 1, 3, 9
+HX_OK, HX_ERR_NULL, HX_ERR_NONFINITE_INPUT, HX_ERR_INFEASIBLE, HX_ERR_BAD_PARAMETER = 0, 1, 3, 8, 9
 # Float plans are within FLOAT_BUDGET * cond(H) * eps_float of the optimum (share of its largest force):
 # measured 0.073 at worst over the 30 problems below (cond 9e3 .. 5e6; the force weight alone fixes the
 # directions of the forces the state does not see -- the feet pushing against each other -- so the
@@ -377,3 +377,29 @@ def test_the_legs_step_against_the_numpy_newton_euler(paper):
     status, p = lib.mpc_foothold([0.2, 0.1, 0.3], [0.5, 0.1, 0], [0.6, 0, 0], 0.15, 0.3, 9.81, 1.0, 0.0)
     assert status == HX_OK and np.allclose(p, raibert_foothold([0.2, 0.1, 0.3], [0.5, 0.1, 0], [0.6, 0, 0], 0.15, 0.3))
     assert lib.mpc_foothold([0, 0, 0], [0, 0, 0], [0, 0, 0], 0.15, -0.3)[0] == HX_ERR_BAD_PARAMETER
+
+
+def test_torque_limits_no_force_can_meet_are_infeasible(quadruped):
+    """f_z >= 50 N on every stance foot while a joint whose Jacobian column has a vertical part may spend 0.01 N*m:
+    no force satisfies both; DAQP agrees, and hx_mpc_solve says HX_ERR_INFEASIBLE with zeroed outputs."""
+    import daqp
+    from hexgen.mpc.horizon import horizon_qp
+    robot, _, lib = quadruped
+    srb = centroidal_model(robot)
+    L, n = robot.num_legs, robot.leg_dof
+    p, _ = _random_problem(np.random.default_rng(31))
+    p.update(stance=_schedule("trot", 10, np.random.default_rng(31)), f_min=50.0, f_max=300.0)
+    J = np.zeros((L, 3, n))
+    J[:, 2, 0] = 0.2                                      # the first joint feels f_z with a 0.2 m lever
+    r = lib.mpc_plan((srb.mass, srb.com, srb.inertia), p["x0"], p["x_ref"], p["stance"], p["feet"], p["dt"], p["weights"],
+                     p["force_weight"], p["mu"], p["f_min"], p["f_max"], p["sides"], torque_jacobians=J,
+                     tau_offset=np.zeros(L * n), tau_max=np.full(L * n, 0.01))
+    assert r.status == HX_ERR_INFEASIBLE and np.all(r.horizon == 0) and np.all(r.f == 0)
+    qp = horizon_qp(srb, p["x0"], p["x_ref"], p["stance"], p["feet"], p["dt"], p["weights"], p["force_weight"], p["mu"],
+                    p["f_min"], p["f_max"], p["sides"])
+    extra = np.zeros((len(qp.blocks), len(qp.g)))
+    for b in range(len(qp.blocks)):
+        extra[b, 3 * b + 2] = -0.2                         # -0.2 f_z >= -0.01
+    C, d = np.vstack([qp.C, extra]), np.concatenate([qp.d, np.full(len(qp.blocks), -0.01)])
+    _, _, flag, _ = daqp.solve(qp.H, qp.g, C, np.full(len(d), 1e30), d, np.zeros(len(d), dtype=np.int32))
+    assert flag != 1
