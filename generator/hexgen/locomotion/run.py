@@ -24,7 +24,7 @@ FALLEN = 0.5          # the run stops when the CoM is below this share of its st
 
 @dataclass
 class DynamicRunResult:
-    outcome: str                      # "completed" or "fell"
+    outcome: str                      # "completed", "fell" or "controller error"
     message: str
     log: dict                         # arrays, one row per control period (see run_dynamic)
     info: dict = field(default_factory=dict)
@@ -92,7 +92,11 @@ def run_dynamic(robot: Robot, scenario, folder: Path, say=lambda m: None, contro
             plant.mj.mj_forward(plant.model, plant.data)
         s = plant.state()
         replanned = ctl.count % ctl.replan_every == 0
-        tau, f_plan, on, legs = ctl.step(t, s)
+        try:
+            tau, f_plan, on, legs = ctl.step(t, s)
+        except RuntimeError as e:   # a generated function refused the state (a plant gone wild): the run ends here
+            outcome, message = "controller error", f"at t = {t:.3f} s: {e}"
+            break
         R = s.body_R
         com = s.body_p + R @ srb[1]
         w = R @ s.body_omega
