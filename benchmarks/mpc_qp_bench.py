@@ -45,7 +45,8 @@ N, DT, HALF = 10, 0.03, 5
 WEIGHTS = np.array([25, 25, 10, 1, 1, 50, 0, 0, 0.3, 0.2, 0.2, 0.1, 0])
 
 
-def a1_model():
+def import_a1():
+    """A1 imported from example-robot-data's URDF (hexgen import), loaded."""
     import importlib.metadata
     from hexgen.cli import main
     from hexgen.description import load_robot
@@ -53,7 +54,11 @@ def a1_model():
         "cmeel.prefix/share/example-robot-data/robots/a1_description/urdf/a1.urdf"))
     BUILD.mkdir(parents=True, exist_ok=True)
     assert main(["import", str(urdf), "-o", str(BUILD / "a1.toml"), "-q"]) == 0
-    return centroidal_model(load_robot(BUILD / "a1.toml"))
+    return load_robot(BUILD / "a1.toml")
+
+
+def a1_model():
+    return centroidal_model(import_a1())
 
 
 def trot_qps(model, count: int, seed: int = 0):
@@ -130,17 +135,10 @@ def reference(qp):
 
 def recorded_qps(count: int):
     """The plans of a 3 s A1 trot (configs/trot_a1.toml): ((inputs, HorizonQP), ...), and the scenario."""
-    import importlib.metadata
-    from hexgen.cli import main
-    from hexgen.description import load_robot
     from hexgen.description.dynamic_scenario import load_dynamic_scenario
     from hexgen.locomotion.run import run_dynamic
     from hexgen.toolchain.model import build_model
-    urdf = Path(importlib.metadata.distribution("example-robot-data").locate_file(
-        "cmeel.prefix/share/example-robot-data/robots/a1_description/urdf/a1.urdf"))
-    BUILD.mkdir(parents=True, exist_ok=True)
-    assert main(["import", str(urdf), "-o", str(BUILD / "a1.toml"), "-q"]) == 0
-    robot = load_robot(BUILD / "a1.toml")
+    robot = import_a1()
     gen, lib = build_model(robot, BUILD / "a1_lib", opt="-O3")
     sc = load_dynamic_scenario(ROOT / "configs" / "trot_a1.toml").with_overrides(duration=3.0)
     record: list = []

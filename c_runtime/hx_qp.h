@@ -71,6 +71,13 @@ typedef struct {
   int n_max, m_max;
 } hx_qp_space;
 
+/* The space of any workspace w holding arrays named as hx_qp_work's (J, R, u, dv, z, r, np, V, beta, active,
+ * sign, added) sized for n_max unknowns and m_max constraints: an initialiser, e.g.
+ *   const hx_qp_space s = HX_QP_SPACE_OF(ws, HX_MPC_MAX_N, HX_MPC_MAX_M); */
+#define HX_QP_SPACE_OF(w, n_max, m_max)                                                                          \
+  { (w)->J, (w)->R, (w)->u, (w)->dv, (w)->z, (w)->r, (w)->np, (w)->V, (w)->beta, (w)->active, (w)->sign, (w)->added, \
+    (n_max), (m_max) }
+
 /*
  * Solve. On HX_QP_OK, x[n] is the minimiser and y[me + mi] the multipliers (E x = e rows first;
  * y >= 0 for the inequalities, zero for the inactive ones). *iterations counts add/drop steps.

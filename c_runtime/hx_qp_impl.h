@@ -36,21 +36,7 @@ int hx_qp_most_violated(const hx_qp_problem *p, const hx_qp_space *w, const hx_r
 
 /* The space of a fixed-size workspace (the force distribution's sizes). */
 static inline hx_qp_space hx_qp_space_of(hx_qp_work *w) {
-  hx_qp_space s;
-  s.J = w->J;
-  s.R = w->R;
-  s.u = w->u;
-  s.dv = w->dv;
-  s.z = w->z;
-  s.r = w->r;
-  s.np = w->np;
-  s.V = w->V;
-  s.beta = w->beta;
-  s.active = w->active;
-  s.sign = w->sign;
-  s.added = w->added;
-  s.n_max = HX_QP_MAX_N;
-  s.m_max = HX_QP_MAX_M;
+  const hx_qp_space s = HX_QP_SPACE_OF(w, HX_QP_MAX_N, HX_QP_MAX_M);
   return s;
 }
 

@@ -36,7 +36,6 @@ static const hx_real mpc_facet_normal[6][HX_FDP_MAX_SIDES][2] = {
 static const hx_real mpc_facet_apothem[6] = { 0.5000000000000001, 0.7071067811865476, 0.8090169943749475, 0.8660254037844387, 0.9009688679024191, 0.9238795325112867 };
 
 static int finite(hx_real v) { return hx_rt_all_finite(&v, 1); }
-#define all_finite hx_rt_all_finite
 
 int hx_mpc_reference(const hx_real x0[HX_MPC_STATE], const hx_mpc_command *command, int steps, hx_real dt,
                      hx_real gravity, hx_real *x_ref) {
@@ -45,7 +44,7 @@ int hx_mpc_reference(const hx_real x0[HX_MPC_STATE], const hx_mpc_command *comma
   if (x0 == NULL || command == NULL || x_ref == NULL) return HX_ERR_NULL;
   if (steps < 1 || steps > HX_MPC_MAX_STEPS) return HX_ERR_BAD_PARAMETER;
   for (i = 0; i < steps * NS; ++i) x_ref[i] = 0;
-  if (!all_finite(x0, NS) || !finite(command->vx) || !finite(command->vy) || !finite(command->yaw_rate) ||
+  if (!hx_rt_all_finite(x0, NS) || !finite(command->vx) || !finite(command->vy) || !finite(command->yaw_rate) ||
       !finite(command->height) || !finite(dt) || !finite(gravity)) {
     return HX_ERR_NONFINITE_INPUT;
   }
@@ -68,7 +67,7 @@ int hx_mpc_reference(const hx_real x0[HX_MPC_STATE], const hx_mpc_command *comma
     x[10] = hx_sin(yaw) * command->vx + hx_cos(yaw) * command->vy;
     x[12] = -gravity;
   }
-  if (!all_finite(x_ref, steps * NS)) {
+  if (!hx_rt_all_finite(x_ref, steps * NS)) {
     for (i = 0; i < steps * NS; ++i) x_ref[i] = 0;
     return HX_ERR_NONFINITE_OUTPUT;
   }
@@ -165,17 +164,17 @@ int hx_mpc_setup(const hx_mpc_model *model, const hx_mpc_input *in, hx_mpc_works
   N = in->steps;
   sides = in->sides == 0 ? 4 : in->sides;
   if (N < 1 || N > HX_MPC_MAX_STEPS) return bad_setup(ws, HX_ERR_BAD_PARAMETER);
-  if (!finite(model->mass) || !all_finite(model->inertia, 9) || !all_finite(in->x0, NS) ||
-      !all_finite(in->x_ref, N * NS) || !all_finite(in->weights, NS) || !finite(in->dt) ||
+  if (!finite(model->mass) || !hx_rt_all_finite(model->inertia, 9) || !hx_rt_all_finite(in->x0, NS) ||
+      !hx_rt_all_finite(in->x_ref, N * NS) || !hx_rt_all_finite(in->weights, NS) || !finite(in->dt) ||
       !finite(in->force_weight) || !finite(in->mu) || !finite(in->f_min) || !finite(in->f_max)) {
     return bad_setup(ws, HX_ERR_NONFINITE_INPUT);
   }
   for (k = 0; k < N * NL; ++k) {
-    if (in->stance[k] && !all_finite(in->feet + 3 * k, 3)) return bad_setup(ws, HX_ERR_NONFINITE_INPUT);
+    if (in->stance[k] && !hx_rt_all_finite(in->feet + 3 * k, 3)) return bad_setup(ws, HX_ERR_NONFINITE_INPUT);
   }
   if (in->torque_jacobians != NULL &&
-      (!all_finite(in->torque_jacobians, NL * 3 * HX_LEG_DOF) || !all_finite(tau_max, HX_NUM_JOINTS) ||
-       (in->tau_offset != NULL && !all_finite(in->tau_offset, HX_NUM_JOINTS)))) {
+      (!hx_rt_all_finite(in->torque_jacobians, NL * 3 * HX_LEG_DOF) || !hx_rt_all_finite(tau_max, HX_NUM_JOINTS) ||
+       (in->tau_offset != NULL && !hx_rt_all_finite(in->tau_offset, HX_NUM_JOINTS)))) {
     return bad_setup(ws, HX_ERR_NONFINITE_INPUT);
   }
   for (i = 0; in->torque_jacobians != NULL && i < HX_NUM_JOINTS; ++i) {
@@ -277,7 +276,7 @@ int hx_mpc_setup(const hx_mpc_model *model, const hx_mpc_input *in, hx_mpc_works
       ws->H[j * n + i] = ws->H[i * n + j];
     }
   }
-  if (!all_finite(ws->H, n * n) || !all_finite(ws->g, n)) return bad_setup(ws, HX_ERR_NONFINITE_OUTPUT);
+  if (!hx_rt_all_finite(ws->H, n * n) || !hx_rt_all_finite(ws->g, n)) return bad_setup(ws, HX_ERR_NONFINITE_OUTPUT);
 
   /* per stance foot and step: the pyramid's facets, f_z >= f_min, -f_z >= -f_max, and the torque rows
    * tau_offset - J_w^T f >= -tau_max, J_w^T f - tau_offset >= -tau_max, i.e. (J_w column c) . f >= off - max

@@ -14,9 +14,6 @@
 #include "hx_fdp.h"
 #include "hx_runtime.h"
 
-static int finite3(const hx_real *v) { return hx_rt_all_finite(v, 3); }
-#define finite_n hx_rt_all_finite
-
 int hx_mpc_swing_point(const hx_real start[3], const hx_real end[3], hx_real s, hx_real height, hx_real p[3],
                        hx_real dp[3]) {
   hx_real h, dh, lift, dlift;
@@ -24,7 +21,9 @@ int hx_mpc_swing_point(const hx_real start[3], const hx_real end[3], hx_real s, 
   if (p == NULL || dp == NULL) return HX_ERR_NULL;
   for (i = 0; i < 3; ++i) p[i] = dp[i] = 0;
   if (start == NULL || end == NULL) return HX_ERR_NULL;
-  if (!finite3(start) || !finite3(end) || !(s - s == 0) || !(height - height == 0)) return HX_ERR_NONFINITE_INPUT;
+  if (!hx_rt_all_finite(start, 3) || !hx_rt_all_finite(end, 3) || !(s - s == 0) || !(height - height == 0)) {
+    return HX_ERR_NONFINITE_INPUT;
+  }
   s = s < 0 ? 0 : (s > 1 ? 1 : s);
   h = 3 * s * s - 2 * s * s * s;
   dh = 6 * s - 6 * s * s;
@@ -36,7 +35,7 @@ int hx_mpc_swing_point(const hx_real start[3], const hx_real end[3], hx_real s, 
   }
   p[2] = start[2] + (end[2] - start[2]) * s + height * lift;
   dp[2] = (end[2] - start[2]) + height * dlift;
-  if (!finite3(p) || !finite3(dp)) {
+  if (!hx_rt_all_finite(p, 3) || !hx_rt_all_finite(dp, 3)) {
     for (i = 0; i < 3; ++i) p[i] = dp[i] = 0;
     return HX_ERR_NONFINITE_OUTPUT;
   }
@@ -50,15 +49,16 @@ int hx_mpc_foothold(const hx_real hip[3], const hx_real v[3], const hx_real v_co
   if (p == NULL) return HX_ERR_NULL;
   p[0] = p[1] = p[2] = 0;
   if (hip == NULL || v == NULL || v_command == NULL) return HX_ERR_NULL;
-  if (!finite3(hip) || !finite3(v) || !finite3(v_command) || !(stance_time - stance_time == 0) ||
-      !(height - height == 0) || !(gravity - gravity == 0) || !(k_capture - k_capture == 0) || !(ground_z - ground_z == 0)) {
+  if (!hx_rt_all_finite(hip, 3) || !hx_rt_all_finite(v, 3) || !hx_rt_all_finite(v_command, 3) ||
+      !(stance_time - stance_time == 0) || !(height - height == 0) || !(gravity - gravity == 0) ||
+      !(k_capture - k_capture == 0) || !(ground_z - ground_z == 0)) {
     return HX_ERR_NONFINITE_INPUT;
   }
   if (!(height > 0) || !(gravity > 0) || !(stance_time >= 0)) return HX_ERR_BAD_PARAMETER;
   t = k_capture * hx_sqrt(height / gravity);
   for (i = 0; i < 2; ++i) p[i] = hip[i] + v[i] * stance_time / 2 + t * (v[i] - v_command[i]);
   p[2] = ground_z;
-  if (!finite3(p)) {
+  if (!hx_rt_all_finite(p, 3)) {
     p[0] = p[1] = p[2] = 0;
     return HX_ERR_NONFINITE_OUTPUT;
   }
@@ -87,9 +87,10 @@ int hx_mpc_legs_step(const hx_mpc_legs_input *in, hx_mpc_legs_output *out) {
   }
   memset(out, 0, sizeof(*out));
   tau_max = in->tau_max ? in->tau_max : hx_fdp_default_tau_max;
-  if (!finite_n(in->q, HX_NUM_JOINTS) || !finite_n(in->qd, HX_NUM_JOINTS) || !finite_n(in->body_R, 9) ||
-      !finite3(in->body_p) || !finite3(in->body_v) || !finite3(in->body_omega) || !(in->gravity - in->gravity == 0) ||
-      !finite_n(tau_max, HX_NUM_JOINTS)) {
+  if (!hx_rt_all_finite(in->q, HX_NUM_JOINTS) || !hx_rt_all_finite(in->qd, HX_NUM_JOINTS) ||
+      !hx_rt_all_finite(in->body_R, 9) || !hx_rt_all_finite(in->body_p, 3) || !hx_rt_all_finite(in->body_v, 3) ||
+      !hx_rt_all_finite(in->body_omega, 3) || !(in->gravity - in->gravity == 0) ||
+      !hx_rt_all_finite(tau_max, HX_NUM_JOINTS)) {
     return legs_fail(out, HX_ERR_NONFINITE_INPUT);
   }
   if (!(in->gravity > 0)) return legs_fail(out, HX_ERR_BAD_PARAMETER);
@@ -109,7 +110,7 @@ int hx_mpc_legs_step(const hx_mpc_legs_input *in, hx_mpc_legs_output *out) {
     if (status != HX_OK) return legs_fail(out, status);
     if (in->stance_mask & (1u << j)) {
       if (in->f_world == NULL) return legs_fail(out, HX_ERR_NULL);
-      if (!finite3(in->f_world + 3 * j)) return legs_fail(out, HX_ERR_NONFINITE_INPUT);
+      if (!hx_rt_all_finite(in->f_world + 3 * j, 3)) return legs_fail(out, HX_ERR_NONFINITE_INPUT);
       to_body(in->body_R, in->f_world + 3 * j, f_b);
       for (i = 0; i < 3; ++i) out->foot_target[3 * j + i] = kin.p[i];
       status = hx_leg_inverse_dynamics(j, q, qd, zero, g_b, f_b, tau);
@@ -156,6 +157,6 @@ int hx_mpc_legs_step(const hx_mpc_legs_input *in, hx_mpc_legs_output *out) {
       }
     }
   }
-  if (!finite_n(out->foot_target, 3 * HX_NUM_LEGS)) return legs_fail(out, HX_ERR_NONFINITE_OUTPUT);
+  if (!hx_rt_all_finite(out->foot_target, 3 * HX_NUM_LEGS)) return legs_fail(out, HX_ERR_NONFINITE_OUTPUT);
   return HX_OK;
 }

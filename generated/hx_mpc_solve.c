@@ -18,7 +18,6 @@
 #define NL HX_NUM_LEGS
 
 static int finite(hx_real v) { return hx_rt_all_finite(&v, 1); }
-#define all_finite hx_rt_all_finite
 
 static int bad_solve(hx_mpc_output *out, int status) {
   memset(out, 0, sizeof(*out));
@@ -27,7 +26,6 @@ static int bad_solve(hx_mpc_output *out, int status) {
 
 int hx_mpc_solve(hx_mpc_workspace *ws, hx_mpc_output *out) {
   hx_qp_problem p;
-  hx_qp_space space;
   hx_real tol_min = 0;
   int status, iterations = 0, i, j, k, b;
   hx_real objective = 0;
@@ -54,26 +52,17 @@ int hx_mpc_solve(hx_mpc_workspace *ws, hx_mpc_output *out) {
     p.d = ws->d;
     p.max_iter = 4 * (ws->n + ws->m);
     p.tol = (hx_real)0.1 * HX_MPC_CHECK_TOL * tol_min;   /* one tolerance for rows in N and N*m: the tightest */
-    space.J = ws->J;
-    space.R = ws->R;
-    space.u = ws->u;
-    space.dv = ws->dv;
-    space.z = ws->z;
-    space.r = ws->r;
-    space.np = ws->np;
-    space.V = ws->V;
-    space.beta = ws->beta;
-    space.active = ws->active;
-    space.sign = ws->sign;
-    space.added = ws->added;
-    space.n_max = HX_MPC_MAX_N;
-    space.m_max = HX_MPC_MAX_M;
-    status = hx_qp_solve_in(&p, &space, ws->U, ws->y, &iterations);
+    {
+      const hx_qp_space space = HX_QP_SPACE_OF(ws, HX_MPC_MAX_N, HX_MPC_MAX_M);
+      status = hx_qp_solve_in(&p, &space, ws->U, ws->y, &iterations);
+    }
     if (status == HX_QP_NOT_CONVEX) return bad_solve(out, HX_ERR_SINGULAR);
     if (status == HX_QP_INFEASIBLE) return bad_solve(out, HX_ERR_INFEASIBLE);
     if (status == HX_QP_MAX_ITER) return bad_solve(out, HX_ERR_MAX_ITER);
     if (status != HX_QP_OK) return bad_solve(out, HX_ERR_NONFINITE_OUTPUT);
-    if (!all_finite(ws->U, ws->n) || !all_finite(ws->y, ws->m)) return bad_solve(out, HX_ERR_NONFINITE_OUTPUT);
+    if (!hx_rt_all_finite(ws->U, ws->n) || !hx_rt_all_finite(ws->y, ws->m)) {
+      return bad_solve(out, HX_ERR_NONFINITE_OUTPUT);
+    }
     /* the check: feasibility, multipliers >= 0 on active rows only, stationarity H U + g = C^T y */
     for (i = 0; i < ws->m; ++i) {
       const hx_real *c3 = ws->C3 + 3 * i, *f = ws->U + ws->Ccol[i];
@@ -125,7 +114,7 @@ int hx_mpc_solve(hx_mpc_workspace *ws, hx_mpc_output *out) {
   }
   out->objective = objective;
   out->iterations = iterations;
-  if (!all_finite(out->predicted, ws->steps * NS) || !finite(objective)) return bad_solve(out, HX_ERR_NONFINITE_OUTPUT);
+  if (!hx_rt_all_finite(out->predicted, ws->steps * NS) || !finite(objective)) return bad_solve(out, HX_ERR_NONFINITE_OUTPUT);
   return HX_OK;
 }
 

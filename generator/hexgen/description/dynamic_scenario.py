@@ -30,11 +30,10 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from .errors import DescriptionError
-from .loader import _Reader, read_text_file
+from .scenario import TERRAINS, SectionFields, read_scenario
 from .scenario_gait import read_stand
 
 DYNAMIC_GAITS = ("trot", "pace", "bound")
-TERRAINS = ("flat", "uneven", "steps", "step")
 # Default state weights (roll, pitch, yaw, x, y, z, omega, v, -g): the prototype's, chosen on A1
 WEIGHTS = (5.0, 5.0, 5.0, 2.0, 2.0, 50.0, 0.5, 0.5, 0.5, 10.0, 10.0, 1.0, 0.0)
 MAX_DURATION = 600.0
@@ -134,32 +133,11 @@ def is_dynamic_scenario(path: str | Path) -> bool:
 
 def load_dynamic_scenario(path: str | Path) -> DynamicScenario:
     path = Path(path)
-    rd = _Reader(path)
-    text = read_text_file(path, "a scenario TOML file (e.g. configs/trot_a1.toml)")
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        rd.fail("(file)", f"not valid TOML: {e}", "fix the TOML syntax at the position given")
-    rd.table(data, "", ("format", "gait", "command", "simulation"), tuple(_SECTIONS) + ("push",))
-    if type(data["format"]) is not int or data["format"] != 1:
-        rd.fail("format", f"unsupported format {data['format']!r}", "write format = 1")
+    rd, data = read_scenario(path, "configs/trot_a1.toml", ("format", "gait", "command", "simulation"),
+                             tuple(_SECTIONS) + ("push",))
     t = {name: rd.table(data.get(name, {}), name, req, opt) for name, (req, opt) in _SECTIONS.items()}
-
-    def f(section, key, dim, default=None, positive=False, nonnegative=False, table=None, field=None):
-        src = t[section] if table is None else table
-        if key not in src:
-            return default
-        return float(rd.quantity(src[key], field or f"{section}.{key}", dim, positive=positive, nonnegative=nonnegative))
-
-    def number(section, key, default, lo, hi, integer=False):
-        field = f"{section}.{key}"
-        v = t[section].get(key, default)
-        if integer and (isinstance(v, bool) or not isinstance(v, int)):
-            rd.fail(field, f"expected a whole number, got {v!r}", f"write {key} = {default}")
-        x = float(rd.number(v, field))
-        if not lo <= x <= hi:
-            rd.fail(field, f"{x:g} is outside [{lo:g}, {hi:g}]", f"write a value between {lo:g} and {hi:g}")
-        return int(x) if integer else x
+    fields = SectionFields(rd, t)
+    f, number = fields.quantity, fields.number
 
     kind = t["gait"]["kind"]
     if kind not in DYNAMIC_GAITS:
@@ -174,9 +152,7 @@ def load_dynamic_scenario(path: str | Path) -> DynamicScenario:
     weights = tuple(float(rd.number(w, f"mpc.weights[{i}]")) for i, w in enumerate(weights))
     if any(w < 0 for w in weights):
         rd.fail("mpc.weights", "a weight is negative", "write weights of zero or more")
-    terrain = t["terrain"].get("kind", "flat")
-    if terrain not in TERRAINS:
-        rd.fail("terrain.kind", f"unknown value {terrain!r}", f"write one of {', '.join(TERRAINS)}")
+    terrain = fields.choice("terrain", "kind", TERRAINS, "flat")
     sc = DynamicScenario(
         source=str(path), gait=kind, period=f("gait", "period", "time", 0.3, positive=True),
         duty_factor=number("gait", "duty_factor", 0.5, 0.2, 0.9),

@@ -78,33 +78,57 @@ _SECTIONS = {
 }
 
 
-def load_scenario(path: str | Path) -> Scenario:
-    path = Path(path)
+class SectionFields:
+    """The typed values of a scenario's section tables t (name -> dict), each error naming its field."""
+
+    def __init__(self, rd: _Reader, t: dict):
+        self.rd, self.t = rd, t
+
+    def quantity(self, section, key, dim, default=None, positive=False, nonnegative=False):
+        """A float in SI units of `dim`, or default when the key is absent."""
+        if key not in self.t[section]:
+            return default
+        return float(self.rd.quantity(self.t[section][key], f"{section}.{key}", dim, positive=positive,
+                                      nonnegative=nonnegative))
+
+    def number(self, section, key, default, lo=None, hi=None, integer=False):
+        """A plain number within [lo, hi] (either bound may be None); a whole one with `integer`."""
+        field = f"{section}.{key}"
+        v = self.t[section].get(key, default)
+        if integer and (isinstance(v, bool) or not isinstance(v, int)):
+            self.rd.fail(field, f"expected a whole number, got {v!r}", f"write {key} = {default}")
+        x = float(self.rd.number(v, field))
+        if (lo is not None and x < lo) or (hi is not None and x > hi):
+            self.rd.fail(field, f"{x:g} is outside [{lo:g}, {hi:g}]", f"write a value between {lo:g} and {hi:g}")
+        return int(x) if integer else x
+
+    def choice(self, section, key, options, default):
+        v = self.t[section].get(key, default)
+        if v not in options:
+            self.rd.fail(f"{section}.{key}", f"unknown value {v!r}", f"write one of {', '.join(options)}")
+        return v
+
+
+def read_scenario(path: Path, example: str, required: tuple, optional: tuple) -> tuple[_Reader, dict]:
+    """(reader, data) of a scenario TOML file: read, parsed, its top-level keys checked and format = 1."""
     rd = _Reader(path)
-    text = read_text_file(path, "a scenario TOML file (e.g. configs/crawl_paper.toml)")
+    text = read_text_file(path, f"a scenario TOML file (e.g. {example})")
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         rd.fail("(file)", f"not valid TOML: {e}", "fix the TOML syntax at the position given")
-    rd.table(data, "", ("format",) + tuple(_SECTIONS))
+    rd.table(data, "", required, optional)
     if type(data["format"]) is not int or data["format"] != 1:
         rd.fail("format", f"unsupported format {data['format']!r}", "write format = 1")
+    return rd, data
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    path = Path(path)
+    rd, data = read_scenario(path, "configs/crawl_paper.toml", ("format",) + tuple(_SECTIONS), ())
     t = {name: rd.table(data[name], name, req, opt) for name, (req, opt) in _SECTIONS.items()}
-
-    def f(section, key, dim, default=None, positive=False, nonnegative=False):
-        if key not in t[section]:
-            return default
-        return float(rd.quantity(t[section][key], f"{section}.{key}", dim, positive=positive, nonnegative=nonnegative))
-
-    def number(section, key, default, lo=None, hi=None, integer=False):
-        field = f"{section}.{key}"
-        v = t[section].get(key, default)
-        if integer and (isinstance(v, bool) or not isinstance(v, int)):
-            rd.fail(field, f"expected a whole number, got {v!r}", f"write {key} = {default}")
-        x = float(rd.number(v, field))
-        if (lo is not None and x < lo) or (hi is not None and x > hi):
-            rd.fail(field, f"{x:g} is outside [{lo:g}, {hi:g}]", f"write a value between {lo:g} and {hi:g}")
-        return int(x) if integer else x
+    fields = SectionFields(rd, t)
+    f, number, choice = fields.quantity, fields.number, fields.choice
 
     def point(key):
         v = t["path"][key]
@@ -113,12 +137,6 @@ def load_scenario(path: str | Path) -> Scenario:
         if not isinstance(tab["xy"], list) or len(tab["xy"]) != 2:
             rd.fail(f"path.{key}.xy", f"expected 2 numbers, got {tab['xy']!r}", "write xy = [x, y]")
         return tuple(float(rd.number(c, f"path.{key}.xy[{i}]")) * factor for i, c in enumerate(tab["xy"]))
-
-    def choice(section, key, options, default):
-        v = t[section].get(key, default)
-        if v not in options:
-            rd.fail(f"{section}.{key}", f"unknown value {v!r}", f"write one of {', '.join(options)}")
-        return v
 
     omega = f("control", "natural_frequency", "angular_velocity", positive=True)
     sc = Scenario(

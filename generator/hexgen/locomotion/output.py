@@ -6,25 +6,13 @@ and moved into place."""
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 
 import numpy as np
 
+from ..simulate.output import _atomic, _gif
+from ..simulate.plots import _finish, _plt
 from .metrics import _moving_mean, _yawed, check_targets, compute_metrics
-
-
-def _atomic(path: Path, write):
-    tmp = path.with_name(f".{path.name}.tmp")
-    write(tmp)
-    os.replace(tmp, path)
-
-
-def _plt():
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
 
 
 def velocity_plot(log, info, path):
@@ -33,26 +21,20 @@ def velocity_plot(log, info, path):
     v, vc = _yawed(log["com_v"], yaw), _yawed(log["v_cmd"], yaw)
     window = max(1, int(round(info["gait_period"] / info["period"])))
     fig, axes = plt.subplots(3, 1, figsize=(10, 7), sharex=True)
-    for ax, k, name in ((axes[0], 0, "forward v_x (m/s)"), (axes[1], 1, "sideways v_y (m/s)")):
-        ax.plot(t, v[:, k], color="0.75", lw=0.6, label="measured")
-        ax.plot(t, _moving_mean(v[:, k], window), lw=1.2, label="measured, mean over a gait period")
-        ax.plot(t, vc[:, k], "k--", lw=1.0, label="command")
+    series = ((v[:, 0], vc[:, 0], "forward v_x (m/s)"), (v[:, 1], vc[:, 1], "sideways v_y (m/s)"),
+              (log["omega"][:, 2], log["yaw_rate_cmd"], "yaw rate (rad/s)"))
+    for ax, (measured, command, name) in zip(axes, series):
+        ax.plot(t, measured, color="0.75", lw=0.6, label="measured")
+        ax.plot(t, _moving_mean(measured, window), lw=1.2, label="measured, mean over a gait period")
+        ax.plot(t, command, "k--", lw=1.0, label="command")
         ax.set_ylabel(name)
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=8)
-    axes[2].plot(t, log["omega"][:, 2], color="0.75", lw=0.6, label="measured")
-    axes[2].plot(t, _moving_mean(log["omega"][:, 2], window), lw=1.2, label="measured, mean")
-    axes[2].plot(t, log["yaw_rate_cmd"], "k--", lw=1.0, label="command")
-    axes[2].set_ylabel("yaw rate (rad/s)")
-    axes[2].set_xlabel("t (s)")
-    axes[2].grid(alpha=0.3)
-    for p in info.get("pushes", []):
-        for ax in axes:
+        for p in info.get("pushes", []):
             ax.axvline(p["at"], color="r", lw=0.8, alpha=0.6)
+    axes[0].legend(fontsize=8)
+    axes[2].set_xlabel("t (s)")
     fig.suptitle(f"{info['robot']}: {info['gait']} on the generated MPC, commanded vs measured (CoM, yawed body frame)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110, format="png")
-    plt.close(fig)
+    _finish(plt, fig, path)
 
 
 def gait_diagram(log, info, path):
@@ -70,9 +52,7 @@ def gait_diagram(log, info, path):
     ax.set_xlabel("t (s)")
     ax.legend(fontsize=8, loc="upper right", ncol=2)
     ax.set_title(f"gait diagram: {info['gait']}, period {info['gait_period']:g} s, duty {info['duty_factor']:g}")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110, format="png")
-    plt.close(fig)
+    _finish(plt, fig, path)
 
 
 def forces_plot(log, info, path):
@@ -88,9 +68,7 @@ def forces_plot(log, info, path):
     np.atleast_1d(axes)[0].legend(fontsize=8, ncol=2)
     np.atleast_1d(axes)[-1].set_xlabel("t (s)")
     fig.suptitle("normal forces ON the feet: planned vs measured")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110, format="png")
-    plt.close(fig)
+    _finish(plt, fig, path)
 
 
 PLOTS = {"velocity.png": velocity_plot, "gait.png": gait_diagram, "forces.png": forces_plot}
@@ -112,11 +90,5 @@ def write_dynamic_run(result, folder: Path, make_plots: bool = True) -> dict:
             for name, fn in PLOTS.items():
                 _atomic(folder / name, lambda p, fn=fn: fn(result.log, result.info, p))
     if result.frames:
-        from PIL import Image   # Pillow comes with matplotlib
-        images = [Image.fromarray(f) for f in result.frames]
-
-        def gif(p):
-            images[0].save(p, format="GIF", save_all=True, append_images=images[1:],
-                           duration=int(1000 / result.info["animation_fps"]), loop=0)
-        _atomic(folder / "walk.gif", gif)
+        _atomic(folder / "walk.gif", lambda p: _gif(result.frames, result.info["animation_fps"], p))
     return summary

@@ -69,11 +69,8 @@ def run_dynamic(robot: Robot, scenario, folder: Path, say=lambda m: None, contro
     plant.reset(q_stand, np.array([0.0, 0.0, height + terrain.height(0.0, 0.0)]))
     renderer, animation = None, "not requested"
     if animate_fps > 0:
-        try:
-            renderer = plant.renderer()
-            animation = f"{animate_fps:g} frames per simulated second"
-        except Exception as e:   # no off-screen GL on this machine: the run goes on without frames
-            animation = f"not rendered: {e} (set MUJOCO_GL=osmesa and install libosmesa6)"
+        renderer, animation = plant.renderer_or_note(animate_fps)
+        if renderer is None:
             say(f"animation {animation}")
     frames, next_frame = [], 0.0
     period = 1.0 / scenario.control_rate
@@ -119,8 +116,7 @@ def run_dynamic(robot: Robot, scenario, folder: Path, say=lambda m: None, contro
         if com[2] - ground < FALLEN * ctl.com_height:
             outcome, message = "fell", f"the CoM came down to {com[2] - ground:.3f} m above the ground at t = {t:.2f} s"
             break
-    if renderer is not None:
-        renderer[0].close()     # now, while the GL context exists (at exit its finaliser fails on OSMesa)
+    plant.close_renderer(renderer)
     seconds = time.perf_counter() - wall
     log = {k: np.array(v) for k, v in rows.items()}
     info = {"robot": robot.name, "gait": ctl.gait.name, "duration": scenario.duration, "period": period,

@@ -121,6 +121,20 @@ class MujocoPlant:
         cam.distance, cam.azimuth, cam.elevation = 1.8, 120.0, -25.0
         return r, cam
 
+    def renderer_or_note(self, fps: float):
+        """(renderer, note): an off-screen renderer for `fps` frames per simulated second, or None and why not
+        (no off-screen GL on this machine: the run goes on without frames). Close it with close_renderer."""
+        try:
+            return self.renderer(), f"{fps:g} frames per simulated second"
+        except Exception as e:
+            return None, f"not rendered: {e} (set MUJOCO_GL=osmesa and install libosmesa6)"
+
+    @staticmethod
+    def close_renderer(renderer) -> None:
+        """Free it now, while its GL context exists (at exit its finaliser fails on OSMesa, with a traceback)."""
+        if renderer is not None:
+            renderer[0].close()
+
     def frame(self, renderer) -> np.ndarray:
         r, cam = renderer
         r.update_scene(self.data, camera=cam)

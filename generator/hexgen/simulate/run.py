@@ -109,11 +109,8 @@ def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quie
         if plant != "mujoco":
             animation_note = "only the MuJoCo plant renders"
         else:
-            try:
-                renderer = sim.renderer()
-                animation_note = f"{animate_fps:g} frames per simulated second"
-            except Exception as e:   # no off-screen GL on this machine: the run goes on without frames
-                animation_note = f"not rendered: {e} (set MUJOCO_GL=osmesa and install libosmesa6)"
+            renderer, animation_note = sim.renderer_or_note(animate_fps)
+            if renderer is None:
                 say(f"animation {animation_note}")
     frame_every = max(1, int(round(scenario.control_rate / animate_fps))) if renderer else 0
 
@@ -221,6 +218,8 @@ def simulate(robot, scenario, plant: str, folder: Path, say=lambda m: None, quie
         outcome, message = "interrupted", f"interrupted at t = {t:.3f} s"
     finally:
         progress.close()
+        if renderer is not None:
+            sim.close_renderer(renderer)
     wall = time.perf_counter() - wall0
     # the paper's joint-space trajectory (Fig. 15) of the planned foot states, after the loop: only the plots use it
     desired = [joint_state(lib, *args, accelerations=False) for args in zip(log["in_x_d"], log["in_xd_d"], log["in_xdd_d"])]
