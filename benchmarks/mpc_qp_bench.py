@@ -4,12 +4,12 @@
 
 QPs, recorded (default): every re-plan of a 3 s A1 trot of configs/trot_a1.toml on MuJoCo (the plans of the
 product path, hexgen.locomotion, 10 x 30 ms horizons re-planned every 10 ms: standing, trotting in place and
-accelerating to 1 m/s), the first --qps of them condensed by hexgen.mpc.horizon.horizon_qp for the
+accelerating to 1 m/s), the first --qps of them condensed by hexgen.check.mpc_reference.horizon_qp for the
 contenders; the generated hx_mpc_setup + hx_mpc_solve (A1's generated C, -O3 -march=native) on the same
 inputs, setup timed apart. --synthetic: the earlier synthetic set -- A1's single-rigid-body model, a trot
 at 1 m/s re-planned every 30 ms over a horizon of 10 x 30 ms (diagonal pairs, 150 ms stance), the state
 0-2 cm / 0-0.05 rad off the reference, stance feet fixed in the world where a Raibert step put them:
-60 unknowns, 120 inequality rows each (hexgen.mpc.horizon.horizon_qp). Contenders, interleaved per QP in a
+60 unknowns, 120 inequality rows each (hexgen.check.mpc_reference.horizon_qp). Contenders, interleaved per QP in a
 rotating order, three runs: hexgen's dense dual active-set solver (c_runtime/hx_qp.c, the force
 distribution's, compiled -O3 -march=native with the horizon's sizes and timed in C: cold only, its warm
 start needs an identity Hessian); OSQP, DAQP, PIQP and ProxSuite through their Python interfaces (time
@@ -37,7 +37,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 warnings.filterwarnings("ignore")
 
 from hexgen.emit.centroidal import centroidal_model  # noqa: E402
-from hexgen.mpc.horizon import Command, horizon_qp, reference_trajectory  # noqa: E402
+from hexgen.check.mpc_reference import Command, horizon_qp, reference_trajectory  # noqa: E402
 from results_file import merge  # noqa: E402
 
 BUILD = ROOT / "build" / "bench" / "mpc_qp"

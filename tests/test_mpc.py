@@ -13,8 +13,8 @@ import scipy.linalg
 
 from hexgen.check.reference import RobotReference
 from hexgen.emit.centroidal import centroidal_model, from_block, stand_angles
-from hexgen.mpc.dynamics import continuous, discrete, rot_z
-from hexgen.mpc.horizon import Command, horizon_qp, reference_trajectory
+from hexgen.check.mpc_reference import continuous, discrete, rot_z
+from hexgen.check.mpc_reference import Command, horizon_qp, reference_trajectory
 
 from conftest import QUADRUPED
 
@@ -119,7 +119,7 @@ def _trot(N=10, half=5):
 def _uncondensed_forces(model, x0, ref, stance, feet, dt, weights, force_weight, mu, f_min, f_max, sides=4,
                         torque=None):
     """(N, L, 3): the optimum of the problem with every state an unknown and the dynamics as equalities
-    (rows written here, not hexgen.mpc.horizon's), swing forces fixed at 0, solved by clarabel at 1e-11.
+    (rows written here, not hexgen.check.mpc_reference's), swing forces fixed at 0, solved by clarabel at 1e-11.
     torque: (J_w (L, 3, dof), tau_offset, tau_max) adds -tau_max <= tau_offset - J_w^T f <= tau_max per stance
     foot and step."""
     import qpsolvers
@@ -259,7 +259,7 @@ def test_a_schedule_without_stance_and_an_unreachable_height(quadruped_srb):
 
 
 def test_gaits_schedule_the_feet_as_named():
-    from hexgen.mpc.gait import quadruped_gait
+    from hexgen.locomotion.gait import quadruped_gait
     feet = np.array([[0.2, 0.13, -0.3], [0.2, -0.13, -0.3], [-0.2, 0.13, -0.3], [-0.2, -0.13, -0.3]])  # FL FR RL RR
     ts = np.linspace(0, 0.6, 601)
     for name, together in (("trot", [(0, 3), (1, 2)]), ("pace", [(0, 2), (1, 3)]), ("bound", [(0, 1), (2, 3)])):
@@ -281,7 +281,7 @@ def test_gaits_schedule_the_feet_as_named():
 
 
 def test_swing_trajectory_and_foothold():
-    from hexgen.mpc.gait import raibert_foothold, swing_point
+    from hexgen.locomotion.gait import raibert_foothold, swing_point
     a, b = np.array([0.1, 0.2, 0.0]), np.array([0.3, 0.15, 0.02])
     s = np.linspace(0, 1, 2001)
     pts = np.array([swing_point(a, b, x, 0.08)[0] for x in s])

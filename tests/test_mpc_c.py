@@ -16,8 +16,8 @@ from hypothesis import strategies as st
 from hexgen.check.reference import RobotReference
 from hexgen.description import load_robot
 from hexgen.emit.centroidal import centroidal_model, from_block, stand_angles
-from hexgen.mpc.dynamics import discrete
-from hexgen.mpc.horizon import Command, reference_trajectory
+from hexgen.check.mpc_reference import discrete
+from hexgen.check.mpc_reference import Command, reference_trajectory
 from hexgen.toolchain.model import build_model
 
 from conftest import QUADRUPED
@@ -135,11 +135,11 @@ def test_the_plan_is_the_optimum_of_the_uncondensed_problem(quadruped, float_qua
     """30 random horizons (trot, pace, bound, stand, flight steps; random state, command, feet, weights, mu,
     3-8 sides, normal bounds) against two references: clarabel's optimum of the uncondensed problem (within
     1e-5: clarabel's own accuracy there, measured 1.7e-6 at worst against the others), and DAQP on the
-    condensed problem as hexgen.mpc.horizon builds it in NumPy (within 1e-9). Float within its budget; the
+    condensed problem as hexgen.check.mpc_reference builds it in NumPy (within 1e-9). Float within its budget; the
     prediction against a rollout of the discrete model. Every plan is HX_OK: the problem is always feasible
     (f = (0, 0, f_min) is in every pyramid)."""
     import daqp
-    from hexgen.mpc.horizon import horizon_qp
+    from hexgen.check.mpc_reference import horizon_qp
     robot, _, lib = quadruped
     srb = centroidal_model(robot)
     model = (srb.mass, srb.com, srb.inertia)
@@ -264,7 +264,7 @@ def test_torque_limits_through_the_stance_jacobians(quadruped):
     and step: against DAQP on the NumPy condensing with those rows written here, limits set at 60 % of what
     the plan without them asks, so that they bind (the test fails if they do not)."""
     import daqp
-    from hexgen.mpc.horizon import horizon_qp
+    from hexgen.check.mpc_reference import horizon_qp
     robot, _, lib = quadruped
     srb = centroidal_model(robot)
     model = (srb.mass, srb.com, srb.inertia)
@@ -326,7 +326,7 @@ def test_the_legs_step_against_the_numpy_newton_euler(paper):
     with no force, p_d and v_d from the swing trajectory written here (smooth step, 16 s^2 (1-s)^2 lift) relative to
     the moving body; torques clamped at the limits with the leg flagged. References share no code with the C."""
     from hexgen.check.reference import LegReference
-    from hexgen.mpc.gait import swing_point
+    from hexgen.locomotion.gait import swing_point
     robot, _, lib = paper
     L, n = robot.num_legs, robot.leg_dof
     refs = [LegReference(leg) for leg in robot.legs]
@@ -368,8 +368,8 @@ def test_the_legs_step_against_the_numpy_newton_euler(paper):
         a[7] = np.ones(L, bool) if k == 6 else np.zeros(L, bool)   # forces are read for stance legs, swing inputs for swing legs
         res = lib.mpc_legs_step(*a)
         assert res.status != HX_OK and np.all(res.tau == 0), (k, res.status)
-    # the swing point and the foothold against hexgen.mpc.gait (NumPy)
-    from hexgen.mpc.gait import raibert_foothold
+    # the swing point and the foothold against hexgen.locomotion.gait (NumPy)
+    from hexgen.locomotion.gait import raibert_foothold
     for s in (0.0, 0.3, 0.77, 1.0, 1.5):
         status, p, dp = lib.mpc_swing_point(start[0], end[0], s, 0.05)
         want_p, want_dp = swing_point(start[0], end[0], s, 0.05)
@@ -383,7 +383,7 @@ def test_torque_limits_no_force_can_meet_are_infeasible(quadruped):
     """f_z >= 50 N on every stance foot while a joint whose Jacobian column has a vertical part may spend 0.01 N*m:
     no force satisfies both; DAQP agrees, and hx_mpc_solve says HX_ERR_INFEASIBLE with zeroed outputs."""
     import daqp
-    from hexgen.mpc.horizon import horizon_qp
+    from hexgen.check.mpc_reference import horizon_qp
     robot, _, lib = quadruped
     srb = centroidal_model(robot)
     L, n = robot.num_legs, robot.leg_dof

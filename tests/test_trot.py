@@ -14,7 +14,7 @@ from hexgen.description.dynamic_scenario import is_dynamic_scenario, load_dynami
 from hexgen.description.errors import DescriptionError
 from hexgen.locomotion.run import run_dynamic
 from hexgen.locomotion.schedule import ContactSchedule, gait_intervals
-from hexgen.mpc.gait import Gait
+from hexgen.locomotion.gait import Gait
 
 CONFIGS = Path(__file__).resolve().parents[1] / "configs"
 

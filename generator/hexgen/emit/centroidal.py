@@ -1,5 +1,5 @@
 """The whole robot as one rigid body at a fixed posture: what the convex MPC plans on (emitted into
-hx_mpc.c as hx_mpc_stand_model at the description's stand posture; hexgen.mpc plans on it at any posture).
+hx_mpc.c as hx_mpc_stand_model at the description's stand posture; the locomotion controller plans on it at any posture).
 
 The composite rigid-body inertia is the platform block of the floating-base mass matrix with the legs
 frozen: the wrench the generated full-robot inverse dynamics (symbolic/functions.robot_function, paper

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..mpc.gait import Gait, quadruped_gait
+from .gait import Gait, quadruped_gait
 from .schedule import ContactSchedule, gait_intervals
 
 HX_OK = 0

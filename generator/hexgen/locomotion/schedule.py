@@ -1,4 +1,4 @@
-"""Which feet are down when: a dynamic gait's phase-offset schedule (hexgen.mpc.gait.Gait) switched on and off
+"""Which feet are down when: a dynamic gait's phase-offset schedule (hexgen.locomotion.gait.Gait) switched on and off
 by the scenario's commands. The gait's clock restarts at every start; at a stop a foot in stance stays down and
 a foot in swing finishes its swing (lands when its phase would have wrapped), then stays down."""
 
@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from ..mpc.gait import Gait
+from .gait import Gait
 
 
 class ContactSchedule:
