@@ -188,6 +188,8 @@ int hx_mpc_setup(const hx_mpc_model *model, const hx_mpc_input *in, hx_mpc_works
   for (i = 0; i < NS; ++i) {
     if (!(in->weights[i] >= 0)) return bad_setup(ws, HX_ERR_BAD_PARAMETER);
   }
+  for (k = b = 0; k < N * NL; ++k) b += in->stance[k] != 0;
+  if (b > HX_MPC_MAX_BLOCKS) return bad_setup(ws, HX_ERR_BAD_PARAMETER);   /* the workspace holds no more */
   for (k = 0; k < N; ++k) {
     for (i = 0; i < NL; ++i) {
       if (in->stance[k * NL + i]) {

@@ -45,11 +45,26 @@ extern "C" {
 #endif
 
 #define HX_MPC_STATE 13
-/* Longest horizon the workspace holds (the default is 10 x 30 ms). */
+/*
+ * Workspace bounds, fixed at compile time (no heap). A firmware build with little RAM lowers them with -D:
+ * HX_MPC_MAX_STEPS, the longest horizon (default 10, the issue's 10 x 30 ms), and HX_MPC_MAX_BLOCKS, the
+ * most (foot, step) pairs in stance over one horizon (default every foot at every step; a trot of 10 steps
+ * on four legs needs 20, a tripod gait on six 30). The workspace grows with the square of HX_MPC_MAX_BLOCKS.
+ * Define them identically for the library and every file that includes this header: hx_mpc_workspace_bytes()
+ * returns the library's sizeof(hx_mpc_workspace) for the caller to compare with its own.
+ */
+#ifndef HX_MPC_MAX_STEPS
 #define HX_MPC_MAX_STEPS 10
-#define HX_MPC_MAX_N (3 * HX_NUM_LEGS * HX_MPC_MAX_STEPS)
+#endif
+#ifndef HX_MPC_MAX_BLOCKS
+#define HX_MPC_MAX_BLOCKS (HX_NUM_LEGS * HX_MPC_MAX_STEPS)
+#endif
+#if HX_MPC_MAX_STEPS < 1 || HX_MPC_MAX_BLOCKS < 1 || HX_MPC_MAX_BLOCKS > HX_NUM_LEGS * HX_MPC_MAX_STEPS
+#error "hx_mpc.h: need HX_MPC_MAX_STEPS >= 1 and 1 <= HX_MPC_MAX_BLOCKS <= HX_NUM_LEGS * HX_MPC_MAX_STEPS"
+#endif
+#define HX_MPC_MAX_N (3 * HX_MPC_MAX_BLOCKS)
 /* rows per stance foot and step: the pyramid, the two normal bounds, two per joint torque limit */
-#define HX_MPC_MAX_M ((HX_FDP_MAX_SIDES + 2 + 2 * HX_LEG_DOF) * HX_NUM_LEGS * HX_MPC_MAX_STEPS)
+#define HX_MPC_MAX_M ((HX_FDP_MAX_SIDES + 2 + 2 * HX_LEG_DOF) * HX_MPC_MAX_BLOCKS)
 /* Relative tolerance of hx_mpc_solve's HX_OK check (see there). */
 #define HX_MPC_CHECK_TOL 1e-8
 
@@ -103,13 +118,13 @@ typedef struct {
 } hx_mpc_input;
 
 /* Caller-provided scratch memory: the condensed QP and the solver's arrays (no heap; one per concurrent
- * caller; about 991 KiB for this robot). */
+ * caller; about 1007 KiB for this robot at the default bounds). */
 typedef struct {
   int ready;                          /* 1 after a successful hx_mpc_setup */
   int steps, n, m;                    /* horizon, unknowns, inequality rows */
   hx_real f_max, mu;                  /* the setup's, for the check */
   hx_real row_scale[HX_MPC_MAX_M];    /* each row's tolerance unit (N or N*m) for the check */
-  int block_step[HX_NUM_LEGS * HX_MPC_MAX_STEPS], block_foot[HX_NUM_LEGS * HX_MPC_MAX_STEPS];
+  int block_step[HX_MPC_MAX_BLOCKS], block_foot[HX_MPC_MAX_BLOCKS];
   hx_real H[HX_MPC_MAX_N * HX_MPC_MAX_N], g[HX_MPC_MAX_N];
   hx_real C3[HX_MPC_MAX_M * 3], d[HX_MPC_MAX_M];
   int Ccol[HX_MPC_MAX_M];
@@ -134,7 +149,8 @@ typedef struct {
 /*
  * Build the condensed horizon QP into ws from the model, the measured state, the reference, the
  * contact schedule and the feet. Returns HX_OK; HX_ERR_NULL (also stance or feet NULL); HX_ERR_NONFINITE_INPUT
- * (any input read, model included, not finite); HX_ERR_BAD_PARAMETER (steps, dt, weights < 0,
+ * (any input read, model included, not finite); HX_ERR_BAD_PARAMETER (steps, more stance (foot, step) pairs
+ * than HX_MPC_MAX_BLOCKS, dt, weights < 0,
  * force_weight <= 0, mu, sides, f_min/f_max, mass <= 0, inertia not symmetric positive definite, a torque
  * limit <= 0);
  * HX_ERR_NONFINITE_OUTPUT (extreme inputs overflowed). ws->ready is 1 only after HX_OK.

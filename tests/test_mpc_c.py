@@ -16,8 +16,7 @@ from hypothesis import strategies as st
 from hexgen.check.reference import RobotReference
 from hexgen.description import load_robot
 from hexgen.emit.centroidal import centroidal_model, from_block, stand_angles
-from hexgen.check.mpc_reference import discrete
-from hexgen.check.mpc_reference import Command, reference_trajectory
+from hexgen.check.mpc_reference import Command, discrete, reference_trajectory
 from hexgen.toolchain.model import build_model
 
 from conftest import QUADRUPED
@@ -403,3 +402,25 @@ def test_torque_limits_no_force_can_meet_are_infeasible(quadruped):
     C, d = np.vstack([qp.C, extra]), np.concatenate([qp.d, np.full(len(qp.blocks), -0.01)])
     _, _, flag, _ = daqp.solve(qp.H, qp.g, C, np.full(len(d), 1e30), d, np.zeros(len(d), dtype=np.int32))
     assert flag != 1
+
+
+def test_a_firmware_bound_on_the_workspace(quadruped, tmp_path):
+    """Built with -DHX_MPC_MAX_BLOCKS=20 (a 10-step trot on four legs, what the firmware images use), the
+    workspace is smaller, a trot plans exactly as with the default bounds, and a stand (40 stance blocks) is
+    refused with HX_ERR_BAD_PARAMETER and zeroed outputs instead of overrunning the arrays."""
+    from hexgen.runtime import HexgenLibrary
+    from hexgen.toolchain.host import build_host
+    robot, gen, lib = quadruped
+    small = HexgenLibrary(build_host(gen, tmp_path / "bounded", extra_cflags="-DHX_MPC_MAX_BLOCKS=20"),
+                          gen / "hexgen.json")
+    assert small._lib.hx_mpc_workspace_bytes() < 0.4 * lib._lib.hx_mpc_workspace_bytes()   # H, J, R: 1/4; B: 1/2
+    model = lib.mpc_stand_model()
+    rng = np.random.default_rng(8)
+    p, _ = _random_problem(rng)
+    p["stance"] = _schedule("trot", 10, rng)
+    want, got = _plan(lib, model, p), _plan(small, model, p)
+    assert want.status == got.status == HX_OK and np.array_equal(want.horizon, got.horizon)
+    p["stance"] = _schedule("stand", 10, rng)
+    assert _plan(lib, model, p).status == HX_OK
+    refused = _plan(small, model, p)
+    assert refused.status == HX_ERR_BAD_PARAMETER and np.all(refused.horizon == 0) and np.all(refused.f == 0)

@@ -13,7 +13,7 @@
 #include "fw_dispatch.h"
 
 int main(int argc, char **argv) {
-  hx_real out[256];
+  hx_real out[FW_MAX_OUT];
   int function, repeats, i;
   if (argc < 3) return 2;
   function = atoi(argv[1]);

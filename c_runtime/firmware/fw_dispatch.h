@@ -11,11 +11,17 @@
 #include "hexgen.h"
 #include "hx_control.h"
 #include "hx_fdp.h"
+#include "hx_mpc.h"
+
+/* room for the outputs of any vector: the MPC's are every step's forces */
+#define FW_MAX_OUT (3 * HX_NUM_LEGS * HX_MPC_MAX_STEPS > 256 ? 3 * HX_NUM_LEGS * HX_MPC_MAX_STEPS : 256)
 
 static hx_fdp_workspace fdp_work;
 static hx_control_workspace control_work;
 static hx_fdp_output fdp_out;
 static hx_control_output control_out;
+static hx_mpc_workspace mpc_work;
+static hx_mpc_output mpc_out;
 
 static void fill(hx_real *dst, hx_real v, int n) {
   int i;
@@ -101,6 +107,40 @@ static int fw_run(const hx_vector *v, hx_real *out) {
       status = hx_control_step(&in, &control_out, &control_work);
       for (k = 0; k < N; ++k) out[k] = control_out.tau[k];
       for (k = 0; k < L; ++k) out[N + k] = control_out.f[k];
+      return status;
+    }
+    case 15: {   /* one MPC iteration: hx_mpc_setup + hx_mpc_solve on the stand model (hexgen.check.vectors._mpc) */
+      hx_mpc_input in;
+      unsigned char stance[HX_MPC_MAX_STEPS * HX_NUM_LEGS];
+      const int S = (int)x[0];
+      const hx_real *p = x + 8 + 2 * HX_MPC_STATE;
+      int status, k;
+      if (S < 1 || S > HX_MPC_MAX_STEPS) return -1;
+      in.steps = S;
+      in.dt = x[1];
+      in.force_weight = x[2];
+      in.mu = x[3];
+      in.sides = (int)x[4];
+      in.f_min = x[5];
+      in.f_max = x[6];
+      in.x0 = x + 8;
+      in.weights = x + 8 + HX_MPC_STATE;
+      in.x_ref = p;
+      p += S * HX_MPC_STATE;
+      for (k = 0; k < S * HX_NUM_LEGS; ++k) stance[k] = (unsigned char)(p[k] != 0);
+      in.stance = stance;
+      p += S * HX_NUM_LEGS;
+      in.feet = p;
+      p += S * HX_NUM_LEGS * 3;
+      in.torque_jacobians = in.tau_offset = in.tau_max = NULL;
+      if (x[7] != 0) {
+        in.torque_jacobians = p;
+        in.tau_offset = p + HX_NUM_LEGS * 3 * HX_LEG_DOF;
+        in.tau_max = in.tau_offset + HX_NUM_JOINTS;
+      }
+      status = hx_mpc_setup(&hx_mpc_stand_model, &in, &mpc_work);
+      if (status == HX_OK) status = hx_mpc_solve(&mpc_work, &mpc_out);
+      for (k = 0; k < S * HX_NUM_LEGS * 3; ++k) out[k] = mpc_out.horizon[k];
       return status;
     }
     default: return -1;

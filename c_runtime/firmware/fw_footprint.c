@@ -11,6 +11,8 @@
 #include "hexgen.h"
 #include "hx_control.h"
 #include "hx_fdp.h"
+#include "hx_mpc.h"
+#include "hx_mpc_legs.h"
 
 /* volatile: the compiler must not fold the calls away or know the inputs */
 static volatile hx_real input[64];
@@ -31,6 +33,8 @@ static hx_real output[64];
 #define FW_ENTRY_ROBOT_INVERSE_DYNAMICS
 #define FW_ENTRY_FDP
 #define FW_ENTRY_CONTROL_STEP
+#define FW_ENTRY_MPC
+#define FW_ENTRY_MPC_LEGS
 #endif
 
 #if defined(FW_ENTRY_FDP)
@@ -40,6 +44,10 @@ static hx_fdp_output fdp_result;
 #if defined(FW_ENTRY_CONTROL_STEP)
 static hx_control_workspace control_work;
 static hx_control_output control_result;
+#endif
+#if defined(FW_ENTRY_MPC)
+static hx_mpc_workspace mpc_work;   /* at the bounds the build defines (HX_MPC_MAX_STEPS, HX_MPC_MAX_BLOCKS) */
+static hx_mpc_output mpc_result;
 #endif
 
 int main(void) {
@@ -116,6 +124,48 @@ int main(void) {
     in.mu = x[1];
     in.platform_servo = 1;
     status |= hx_control_step(&in, &control_result, &control_work);
+  }
+#endif
+#if defined(FW_ENTRY_MPC)
+  {   /* one MPC iteration: the reference from a command, the horizon QP, its solution */
+    static hx_real x_ref[HX_MPC_MAX_STEPS * HX_MPC_STATE], feet[HX_MPC_MAX_STEPS * HX_NUM_LEGS * 3];
+    static unsigned char stance[HX_MPC_MAX_STEPS * HX_NUM_LEGS];
+    hx_mpc_command command;
+    hx_mpc_input in = {0};
+    command.vx = x[0];
+    command.vy = x[1];
+    command.yaw_rate = x[2];
+    command.height = x[3];
+    in.steps = HX_MPC_MAX_STEPS;
+    in.dt = x[4];
+    in.x0 = x + 8;
+    in.x_ref = x_ref;
+    in.stance = stance;
+    in.feet = feet;
+    in.weights = x + 24;
+    in.force_weight = x[5];
+    in.mu = x[6];
+    in.f_min = 0;
+    in.f_max = x[7];
+    in.torque_jacobians = feet;
+    status |= hx_mpc_reference(x + 8, &command, HX_MPC_MAX_STEPS, x[4], x[5], x_ref);
+    status |= hx_mpc_setup(&hx_mpc_stand_model, &in, &mpc_work);
+    status |= hx_mpc_solve(&mpc_work, &mpc_result);
+  }
+#endif
+#if defined(FW_ENTRY_MPC_LEGS)
+  {   /* the legs under the plan: stance inverse dynamics, swing feet on their trajectory */
+    static hx_real q[HX_NUM_JOINTS], f[3 * HX_NUM_LEGS], phase[HX_NUM_LEGS];
+    static hx_mpc_legs_output legs_out;
+    hx_mpc_legs_input in = {0};
+    in.q = in.qd = q;
+    in.body_R = in.body_p = in.body_v = in.body_omega = x;
+    in.f_world = in.swing_start = in.swing_end = f;
+    in.swing_phase = phase;
+    in.stance_mask = (unsigned)x[0];
+    in.swing_time = x[1];
+    in.gravity = x[2];
+    status |= hx_mpc_legs_step(&in, &legs_out);
   }
 #endif
   return status;

@@ -9,7 +9,8 @@
  * negative values reach every argument, and leg indices outside 0..HX_NUM_LEGS-1 reach every leg
  * function. The property checked besides the sanitizers: a function that returns HX_OK never returns
  * a non-finite output (abort() otherwise, which libFuzzer reports as a crash). The warm-started force
- * distribution and control step keep their memory from one input to the next.
+ * distribution and control step keep their memory from one input to the next. The MPC (selectors 20-22)
+ * plans horizons of 1-4 steps (so that every array fits the input), its arrays overlapping in x[].
  */
 #include <math.h>
 #include <stddef.h>
@@ -20,11 +21,14 @@
 #include "hexgen.h"
 #include "hx_control.h"
 #include "hx_fdp.h"
+#include "hx_mpc.h"
+#include "hx_mpc_legs.h"
 
 #define NIN 256
 
 static hx_fdp_workspace fdp_work;
 static hx_control_workspace control_work;
+static hx_mpc_workspace mpc_work;
 /* warm-start memories carried from input to input: whatever an earlier input left in them must never
  * make a later call wrong (the warm path keeps a remembered set only if it is optimal) */
 static hx_fdp_warm fdp_warm, control_warm;
@@ -44,7 +48,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   int which, leg, k;
   size_t count;
   if (size < 2) return 0;
-  which = data[0] % 20;
+  which = data[0] % 23;
   leg = (int)(int8_t)data[1];
   memset(x, 0, sizeof x);
   count = (size - 2) / sizeof(double);
@@ -103,6 +107,45 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       in.f_min = x[3 + 2 * L + N + 6];
       if ((which == 18 ? hx_fdp_solve_warm(&in, &res, &fdp_work, &fdp_warm) : hx_fdp_solve(&in, &res, &fdp_work)) == HX_OK)
         check(HX_OK, res.f, L);
+      break;
+    }
+    case 20: {
+      hx_mpc_command cmd;
+      const int steps = 1 + (int)((unsigned)data[1] % HX_MPC_MAX_STEPS);
+      cmd.vx = x[13]; cmd.vy = x[14]; cmd.yaw_rate = x[15]; cmd.height = x[16];
+      check(hx_mpc_reference(x, &cmd, steps, x[17], x[18], out), out, steps * HX_MPC_STATE);
+      break;
+    }
+    case 21: {
+      hx_mpc_input in;
+      static hx_mpc_output res;
+      unsigned char stance[4 * HX_NUM_LEGS];
+      const int steps = 1 + (data[1] & 3);
+      for (k = 0; k < steps * HX_NUM_LEGS; ++k) stance[k] = (unsigned char)(x[(200 + k) % NIN] > 0);
+      in.steps = (data[1] & 0x10) ? (int)(data[1] >> 5) - 4 : steps;   /* sometimes none or a negative one */
+      if (in.steps > steps) in.steps = steps;
+      in.x0 = x; in.weights = x + 13; in.x_ref = x + 26; in.feet = x + 78; in.stance = stance;
+      in.dt = x[240]; in.force_weight = x[241]; in.mu = x[242]; in.sides = (int)(data[1] % 10);
+      in.f_min = x[243]; in.f_max = x[244];
+      in.torque_jacobians = (data[1] & 0x80) ? x + 26 : NULL;
+      in.tau_offset = (data[1] & 0x40) ? x + 100 : NULL;
+      in.tau_max = (data[1] & 0x20) ? x + 150 : NULL;
+      if (hx_mpc_setup(&hx_mpc_stand_model, &in, &mpc_work) == HX_OK && hx_mpc_solve(&mpc_work, &res) == HX_OK) {
+        check(HX_OK, res.f, L);
+        check(HX_OK, res.horizon, in.steps * L);
+        check(HX_OK, res.predicted, in.steps * HX_MPC_STATE);
+      }
+      break;
+    }
+    case 22: {
+      hx_mpc_legs_input in;
+      static hx_mpc_legs_output res;
+      in.q = x; in.qd = x + N; in.body_R = x + 2 * N; in.body_p = x + 2 * N + 9; in.body_v = x + 2 * N + 12;
+      in.body_omega = x + 2 * N + 15; in.f_world = x + 2 * N + 18; in.stance_mask = (unsigned)data[1];
+      in.swing_start = x + 2 * N + 18 + L; in.swing_end = x + 2 * N + 18 + 2 * L; in.swing_phase = x + 2 * N + 18 + 3 * L;
+      in.swing_time = x[230]; in.swing_height = x[231]; in.kp = x[232]; in.kd = x[233]; in.gravity = x[234];
+      in.tau_max = (data[1] & 0x80) ? x + 150 : NULL;
+      check(hx_mpc_legs_step(&in, &res), res.tau, N);
       break;
     }
     default: {

@@ -19,7 +19,7 @@
 #include "hx_vectors.h"
 #include "fw_dispatch.h"
 
-#define MAX_OUT 256
+#define MAX_OUT FW_MAX_OUT
 #define REPEATS 20
 
 

@@ -177,3 +177,21 @@ def horizon_qp(model: CentroidalModel, x0, x_ref, stance, feet, dt: float, weigh
         C[len(per_foot) * b:len(per_foot) * (b + 1), 3 * b:3 * b + 3] = per_foot
     d = np.tile(rhs, len(blocks))
     return HorizonQP(0.5 * (H + H.T), g, C, d, blocks, A_qp, B_qp, x_ref)
+
+
+def with_torque_rows(qp: HorizonQP, jacobians, tau_offset, tau_max) -> tuple[np.ndarray, np.ndarray]:
+    """(C, d) of qp plus, per stance foot and step, the joint torque limits of hx_mpc.h:
+    -tau_max <= tau_offset - J_w^T f <= tau_max, J_w = jacobians[foot] (3 x dof, world axes, m/rad) held over
+    the horizon; tau_offset, tau_max (L * dof) in N*m, leg-major."""
+    jacobians = np.asarray(jacobians, float)
+    tau_offset, tau_max = np.asarray(tau_offset, float).reshape(-1), np.asarray(tau_max, float).reshape(-1)
+    dof = jacobians.shape[2]
+    rows, rhs = [qp.C], [qp.d]
+    for b, (_, foot) in enumerate(qp.blocks):
+        for c in range(dof):
+            r = np.zeros(len(qp.g))
+            r[3 * b:3 * b + 3] = jacobians[foot][:, c]
+            joint = dof * foot + c
+            rows += [r[None], -r[None]]
+            rhs += [[tau_offset[joint] - tau_max[joint]], [-tau_offset[joint] - tau_max[joint]]]
+    return np.vstack(rows), np.concatenate(rhs)

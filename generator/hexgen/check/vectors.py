@@ -14,6 +14,7 @@ force distribution and the control step, whose tolerances are absolute, in N and
 from __future__ import annotations
 
 from dataclasses import dataclass
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -26,15 +27,24 @@ from .reference import LegReference, RobotReference
 # function ids shared with fw_vectors.c
 FUNCTIONS = ("fk", "jacobian", "jdot_qd", "mass_matrix", "kinetic_energy", "bias", "inverse_dynamics",
              "forward_dynamics", "ik", "leg_model", "robot_inverse_dynamics", "fdp", "control_step",
-             "forward_dynamics_loaded", "leg_kinematics")
+             "forward_dynamics_loaded", "leg_kinematics", "mpc")
 
 # tolerances per precision: relative for the model (issue 5: 1e-4 in float), absolute for forces/torques
 TOLERANCE = {
-    "double": {"model": 1e-9, "loaded": 1e-9, "fdp": 1e-6, "control_step": 1e-6},
+    "double": {"model": 1e-9, "loaded": 1e-9, "fdp": 1e-6, "control_step": 1e-6, "mpc": 1e-8},
     # forward dynamics under a foot load with torques that nearly balance it (tau ~ J^T f, a supporting
     # leg): qdd = M^-1 (tau + J^T f - H) cancels ~300x, which float cannot avoid: its own, looser budget
-    "float": {"model": 1e-4, "loaded": 1e-3, "fdp": 1e-3, "control_step": 1e-3},
+    # the horizon QP's forces, relative to the largest: float is good to about cond(H) * eps_float, and the
+    # force weight that keeps H invertible makes cond(H) ~1e5..1e6 (docs/mpc.md), hence a percent
+    "float": {"model": 1e-4, "loaded": 1e-3, "fdp": 1e-3, "control_step": 1e-3, "mpc": 3e-2},
 }
+# the firmware images' MPC bound (hx_mpc.h's HX_MPC_MAX_BLOCKS): the vectors' horizon of MPC_STEPS steps with
+# half the feet (rounded up) in stance at each, a trot or a tripod gait
+MPC_STEPS = 10
+
+
+def mpc_blocks(robot: Robot) -> int:
+    return MPC_STEPS * ((robot.num_legs + 1) // 2)
 
 
 @dataclass
@@ -114,6 +124,8 @@ def build_vectors(robot: Robot, host_lib, per_leg: int = 2, robot_cases: int = 6
         add("robot_inverse_dynamics", -1, np.r_[Q, QD, QDD, F, g, w, dw, a], want, got)
     if L >= 3:
         _fdp_and_control(robot, host_lib, rng, stand, g, r32, add, robot_cases)
+    if L >= 2:
+        _mpc(robot, host_lib, rng, stand, r32, add)
     return out
 
 
@@ -183,3 +195,61 @@ def vectors_header(vectors: list[Vector], robot: Robot, precision: str) -> str:
             + table("hx_vec_in", ins, "hx_real") + table("hx_vec_ref", refs, "hx_real")
             + table("hx_vec_host", hosts, "hx_real")
             + "static const hx_vector hx_vectors[HX_NUM_VECTORS] = {\n" + "\n".join(rows) + "\n};\n\n#endif\n")
+
+
+def _mpc(robot, lib, rng, stand, r32, add, cases: int = 3):
+    """Horizon QPs of a trot (tripod on six legs) at 0.3 .. 1 m/s from near the stand state: the feet split in
+    two sets alternating around the body, switching mid-horizon; the second case with torque-limit rows at 60 %
+    of what the plan without them asks (so that they bind). Expected: the NumPy condensing
+    (check.mpc_reference) solved by quadprog. The model constants are the library's hx_mpc_stand_model (an
+    input of the QP here; their derivation is checked against Pinocchio's CRBA in the suite). Inputs:
+    steps, dt, force_weight, mu, sides, f_min, f_max, torque rows (0/1), x0 (13), weights (13), x_ref (steps x 13),
+    stance (steps x L), feet (steps x L x 3) [, J_w (L x 3 x dof), tau_offset, tau_max]; output: every step's forces."""
+    import qpsolvers
+    from ..description.dynamic_scenario import WEIGHTS
+    from .mpc_reference import Command, horizon_qp, reference_trajectory, with_torque_rows
+    n, L, N = robot.leg_dof, robot.num_legs, MPC_STEPS
+    mass, com, inertia = lib.mpc_stand_model()
+    model = SimpleNamespace(mass=mass, inertia=inertia)   # what horizon_qp reads of a CentroidalModel
+    refs = [LegReference(leg) for leg in robot.legs]
+    feet0 = np.array([r.fk(q) for r, q in zip(refs, stand)]) - com
+    around = np.argsort(np.arctan2(feet0[:, 1], feet0[:, 0]))
+    sets = (sorted(around[0::2]), sorted(around[1::2]))
+    dt, force_weight, mu, f_min, f_max = (float(r32([v])[0]) for v in (0.03, 1e-5, 0.6, 5.0, 5 * mass * robot.gravity / L))
+    sides = 4
+    weights = np.array(WEIGHTS)
+    for case in range(cases):
+        height = float(-feet0[:, 2].min())
+        x0 = r32(np.concatenate([rng.uniform(-0.03, 0.03, 3), rng.uniform(-0.01, 0.01, 2), [height + rng.uniform(-0.01, 0.01)],
+                                 rng.uniform(-0.2, 0.2, 3), rng.uniform(0.2, 0.8, 1), rng.uniform(-0.1, 0.1, 2),
+                                 [-float(robot.gravity)]]))
+        cmd = Command(float(rng.uniform(0.3, 1.0)), 0.0, float(rng.uniform(-0.3, 0.3)), height)
+        x_ref = r32(reference_trajectory(x0, cmd, N, dt, float(robot.gravity)))
+        switch = int(rng.integers(2, 8))
+        stance = np.zeros((N, L), bool)
+        for k in range(N):
+            stance[k, list(sets[(k >= switch) ^ (case % 2)])] = True
+        feet = r32(np.array([feet0 + rng.uniform(-0.01, 0.01, (L, 3)) - [cmd.vx * dt * k, 0, 0] for k in range(N)]))
+        qp = horizon_qp(model, x0, x_ref, stance, feet, dt, weights, force_weight, mu, f_min, f_max, sides)
+        C, d = qp.C, qp.d
+        torque = case == 1
+        if torque:
+            J = r32(np.array([r.jacobian(q) for r, q in zip(refs, stand)]))
+            offset = r32(rng.uniform(-1, 1, L * n))
+            free = qp.forces(qpsolvers.solve_qp(qp.H, qp.g, -C, -d, solver="quadprog"), L)
+            asked = np.zeros(L * n)
+            for k, i in qp.blocks:
+                asked[n * i:n * i + n] = np.maximum(asked[n * i:n * i + n], np.abs(offset[n * i:n * i + n] - J[i].T @ free[k, i]))
+            tau_max = r32(np.maximum(0.6 * asked, 0.5))
+            C, d = with_torque_rows(qp, J, offset, tau_max)
+        U = qpsolvers.solve_qp(qp.H, qp.g, -C, -d, solver="quadprog")
+        if U is None:
+            continue
+        got = lib.mpc_plan((mass, com, inertia), x0, x_ref, stance, feet, dt, weights, force_weight, mu, f_min, f_max,
+                           sides, *((J, offset, tau_max) if torque else ()))
+        if got.status != 0:
+            continue
+        extra = np.r_[J.reshape(-1), offset, tau_max] if torque else np.zeros(0)
+        add("mpc", -1, np.r_[N, dt, force_weight, mu, sides, f_min, f_max, float(torque), x0, weights, x_ref.reshape(-1),
+                             stance.reshape(-1), feet.reshape(-1), extra],
+            qp.forces(U, L).reshape(-1), got.horizon.reshape(-1), kind="mpc")

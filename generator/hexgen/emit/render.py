@@ -187,9 +187,9 @@ def template_context(robot: Robot, kernels: list[KernelSpec], unsupported_ik: li
 
 def _mpc_context(robot: Robot, centroidal, real: str) -> dict:
     """hx_mpc.c's constants: the stand posture's mass, centre of mass and composite inertia, and the size
-    of hx_mpc_workspace (hx_mpc.h's arrays at HX_MPC_MAX_STEPS = 10) for its doc."""
+    of hx_mpc_workspace (hx_mpc.h's arrays at the default bounds: 10 steps, every foot in stance) for its doc."""
     L, steps, sides = robot.num_legs, 10, 8
-    n, m = 3 * L * steps, (sides + 2) * L * steps
+    n, m = 3 * L * steps, (sides + 2 + 2 * robot.leg_dof) * L * steps
     reals = 3 * n * n + 13 * steps * n + 14 * n + 5 * m + 13 * steps + 8
     ints = 2 * L * steps + m + 2 * n + 4
     size = reals * (8 if real == "double" else 4) + 4 * ints + m

@@ -29,5 +29,9 @@ def instructions_per_call(exe: Path, folder: Path) -> dict:
             parts = line.split()
             cost[callee] = cost.get(callee, 0) + int(parts[1])
             pending = False
-    wanted = {sym: name for name, sym in PUBLIC_SYMBOL.items()}
-    return {wanted[sym]: round(cost[sym] / calls[sym]) for sym in wanted if calls.get(sym)}
+    out = {}
+    for name, symbols in PUBLIC_SYMBOL.items():   # an entry called as several functions (the MPC): their sum
+        called = [s for s in ((symbols,) if isinstance(symbols, str) else symbols) if calls.get(s)]
+        if called:
+            out[name] = sum(round(cost[s] / calls[s]) for s in called)
+    return out

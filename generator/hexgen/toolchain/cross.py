@@ -2,8 +2,10 @@
 embedded verification vectors, and running them in QEMU (or natively, for the sanitizer build).
 
 Targets (name -> precision, compiler, flags, how to run):
-    cortex-m4f      float,  arm-none-eabi-gcc -mcpu=cortex-m4 -mfpu=fpv4-sp-d16 -mfloat-abi=hard, qemu-system-arm mps2-an386
-    cortex-m7       double, arm-none-eabi-gcc -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard,    qemu-system-arm mps2-an500
+    cortex-m4f      float,  arm-none-eabi-gcc -mcpu=cortex-m4 -mfpu=fpv4-sp-d16 -mfloat-abi=hard, qemu-system-arm mps2-an386,
+                    256 KiB RAM (a mid-range part)
+    cortex-m7       double, arm-none-eabi-gcc -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard,    qemu-system-arm mps2-an500,
+                    512 KiB RAM (the 480-600 MHz M7 parts have 1 MiB: STM32H7's AXI SRAM + DTCM, i.MX RT1062's)
     aarch64-double  double, aarch64-linux-gnu-gcc -static, qemu-aarch64
     aarch64-float   float,  aarch64-linux-gnu-gcc -static, qemu-aarch64
     host-sanitize   double, cc -fsanitize=address,undefined (runs natively)
@@ -36,6 +38,8 @@ class Target:
     bare_metal: bool
     link: str = ""
     tools: tuple[str, ...] = field(default=())   # what must be on PATH (tools/system_deps.py installs it)
+    ram_kib: int = 0                             # bare metal: the RAM the linker script gives (cortex_m.ld)
+    defines: tuple[str, ...] = ()                # -D flags of the library and every image (e.g. the MPC's bounds)
 
     @property
     def prefix(self) -> str:
@@ -48,12 +52,12 @@ TARGETS = {
                          "-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard",
                          ("qemu-system-arm", "-machine", "mps2-an386", "-cpu", "cortex-m4", "-nographic", "-monitor", "none",
                           "-serial", "none", "-semihosting-config", "enable=on,target=native", "-icount", "shift=0", "-kernel"),
-                         True, _M_LINK, ("arm-none-eabi-gcc", "qemu-system-arm")),
+                         True, _M_LINK, ("arm-none-eabi-gcc", "qemu-system-arm"), 256),
     "cortex-m7": Target("cortex-m7", "double", "arm-none-eabi-gcc",
                         "-mcpu=cortex-m7 -mthumb -mfpu=fpv5-d16 -mfloat-abi=hard",
                         ("qemu-system-arm", "-machine", "mps2-an500", "-cpu", "cortex-m7", "-nographic", "-monitor", "none",
                          "-serial", "none", "-semihosting-config", "enable=on,target=native", "-icount", "shift=0", "-kernel"),
-                        True, _M_LINK, ("arm-none-eabi-gcc", "qemu-system-arm")),
+                        True, _M_LINK, ("arm-none-eabi-gcc", "qemu-system-arm"), 512),
     "aarch64-double": Target("aarch64-double", "double", "aarch64-linux-gnu-gcc", "", ("qemu-aarch64",), False, "-static",
                              ("aarch64-linux-gnu-gcc", "qemu-aarch64")),
     "aarch64-float": Target("aarch64-float", "float", "aarch64-linux-gnu-gcc", "", ("qemu-aarch64",), False, "-static",
@@ -79,7 +83,8 @@ def _run(cmd, cwd=None, env=None) -> str:
 def build_library(target: Target, generated: Path, out: Path, opt: str = "-O2") -> Path:
     """libhexgen.a for the target from c_runtime/Makefile (with GCC: -fstack-usage and call-graph info)."""
     analysis = " -fstack-usage -fcallgraph-info=su" if target.cc.endswith("gcc") else ""
-    extra = f"{target.flags} {STRICT} -ffunction-sections -fdata-sections{analysis}"
+    extra = " ".join([target.flags, STRICT, "-ffunction-sections -fdata-sections", *(f"-D{d}" for d in target.defines)])
+    extra += analysis
     _run(["make", "-s", "-C", str(runtime_dir()), "static", f"GEN={Path(generated).resolve()}", f"OUT={Path(out).resolve()}",
           f"CC={target.cc}", f"AR={target.prefix}ar" if target.prefix else "AR=ar", "PIC=", f"OPT={opt}",
           f"CFLAGS_EXTRA={extra}"])
@@ -99,9 +104,10 @@ def build_image(target: Target, generated: Path, vectors_header: Path | None, ou
     sources = [fw / main, fw / io] + ([fw / "startup_cortex_m.c"] if target.bare_metal else [])
     includes = [f"-I{generated}", f"-I{runtime_dir()}", f"-I{fw}"] + ([f"-I{vectors_header.parent}"] if vectors_header else [])
     image = out / ((name or Path(main).stem) + (".elf" if target.bare_metal else ""))
-    link = target.link + (f" -T{fw / 'cortex_m.ld'} -Wl,-Map={image}.map" if target.bare_metal else "")
+    link = target.link + (f" -Wl,--defsym=__hx_ram_kib={target.ram_kib or 256} -T{fw / 'cortex_m.ld'} -Wl,-Map={image}.map"
+                          if target.bare_metal else "")
     cmd = [target.cc, "-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror", *STRICT.split(), opt, *target.flags.split(),
-           "-ffunction-sections", "-fdata-sections", *(f"-D{d}" for d in defines), *includes, *map(str, sources),
+           "-ffunction-sections", "-fdata-sections", *(f"-D{d}" for d in (*target.defines, *defines)), *includes, *map(str, sources),
            str(lib), *link.split(), "-lm", "-o", str(image)]
     _run(cmd)
     return image

@@ -17,10 +17,11 @@ import re
 import shutil
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 from typing import Callable
 
-from ..check.vectors import build_vectors, vectors_header
+from ..check.vectors import MPC_STEPS, build_vectors, mpc_blocks, vectors_header
 from ..description.model import Robot
 from ..emit.generate import generate
 from ..emit.writer import write_tree
@@ -36,6 +37,8 @@ FLASH_LIMIT = 48 * 1024
 STACK_LIMIT = 4 * 1024
 FLOAT_MODEL_LIMIT = 1e-4
 FLOAT_FDP_LIMIT = 1e-3
+# issue 26's: one MPC iteration on the Cortex-M7 (about 3 ms at 600 MHz: a 100 Hz MPC with headroom)
+MPC_INSTRUCTION_LIMIT = 1_800_000
 
 
 def prepare(robot: Robot, folder: Path, say: Callable[[str], None]) -> dict:
@@ -53,12 +56,22 @@ def prepare(robot: Robot, folder: Path, say: Callable[[str], None]) -> dict:
     return out
 
 
+def robot_target(name: str, robot: Robot) -> Target:
+    """The target as built for this robot: on bare metal the MPC workspace is bounded to the vectors' horizon
+    (hx_mpc.h's HX_MPC_MAX_STEPS / HX_MPC_MAX_BLOCKS: 10 steps, half the feet in stance), which is what makes
+    it fit the part's RAM; the hosted builds keep the default bounds."""
+    target = TARGETS[name]
+    if target.bare_metal:
+        target = replace(target, defines=(f"HX_MPC_MAX_STEPS={MPC_STEPS}", f"HX_MPC_MAX_BLOCKS={mpc_blocks(robot)}"))
+    return target
+
+
 def run_targets(robot: Robot, folder: Path, targets, say) -> tuple[dict, dict]:
     folder = Path(folder).resolve()
     prepared = prepare(robot, folder, say)
     reports = {}
     for name in targets:
-        target = TARGETS[name]
+        target = robot_target(name, robot)
         missing = missing_tools(target)
         if missing:
             raise BuildError(f"{name}: missing {', '.join(missing)}; install the firmware toolchains with "
@@ -140,10 +153,11 @@ def report(robot: Robot, folder: Path, say, fuzz_seconds: int = 20) -> dict:
     prepared, reports = run_targets(robot, folder, targets, say)
     result = {"robot": robot.name, "date": _dt.date.today().isoformat(), "targets": {}}
     for name, rep in reports.items():
-        target = TARGETS[name]
+        target = robot_target(name, robot)
         entry = {"precision": target.precision, "cc": target.cc, "flags": target.flags, "passed": rep.passed,
                  "functions": rep.functions, "stack_measured": rep.stack, "instructions_per_call": rep.instructions,
-                 "instructions_per_tick": rep.calibration, "sanitizer_report": rep.sanitizer_report}
+                 "instructions_per_tick": rep.calibration, "sanitizer_report": rep.sanitizer_report,
+                 "defines": list(target.defines), "ram_kib": target.ram_kib}
         if target.bare_metal:
             say(f"{name}: footprints, stack graph, heap and soft-float checks")
             gen = prepared[target.precision]["generated"]
@@ -182,6 +196,8 @@ def aarch64_instructions(target: Target, prepared: dict, folder: Path, repeats: 
                       lib=folder / "lib" / "libhexgen.a")   # the library the target's test image was built with
     out = {}
     for fid, name in enumerate(FUNCTIONS):
+        if name == "mpc":   # millions of instructions: a one-line-per-instruction log of ~0.3 GB per call; the
+            continue        # Cortex-M targets count it (QEMU icount)
         base = qemu_user_instructions(target, exe, fid, 0, folder / "count" / "trace.log")
         many = qemu_user_instructions(target, exe, fid, repeats, folder / "count" / "trace.log")
         out[name] = round((many - base) / repeats)
@@ -196,7 +212,7 @@ def figures(result: dict) -> list[dict]:
         fp = m4["footprint"]["control_step"]
         stack = max(m4["stack_measured"].get("control_step", 0), m4["stack_static"].get("control_step", {}).get("bytes", 0))
         model = max(v["max_error"] for k, v in m4["functions"].items()
-                    if k not in ("fdp", "control_step", "forward_dynamics_loaded"))
+                    if k not in ("fdp", "control_step", "forward_dynamics_loaded", "mpc"))
         rows += [
             {"figure": "Cortex-M4F control step flash (bytes)", "value": fp["flash"], "limit": FLASH_LIMIT},
             {"figure": "Cortex-M4F control step stack (bytes, max of measured and static)", "value": stack,
@@ -208,7 +224,18 @@ def figures(result: dict) -> list[dict]:
             {"figure": "Cortex-M4F double soft-float helpers called", "value": len(m4["soft_double_calls_test_image"]),
              "limit": 0},
         ]
+    for name, label in (("cortex-m4f", "Cortex-M4F"), ("cortex-m7", "Cortex-M7")):
+        t = result["targets"].get(name)
+        if t and "mpc" in t["footprint"]:
+            ram = t["ram_kib"] * 1024
+            rows.append({"figure": f"{label} all entry points' RAM, MPC workspace included (bytes; the part's "
+                                   f"{t['ram_kib']} KiB less the largest stack)",
+                         "value": t["footprint"]["all"]["ram"], "limit": ram - max(t["stack_measured"].values(), default=0)})
     m7 = result["targets"].get("cortex-m7")
+    if m7 and "mpc" in m7["instructions_per_call"]:
+        rows.append({"figure": "Cortex-M7 one MPC iteration (hx_mpc_setup + hx_mpc_solve, 10-step horizon), instructions",
+                     "value": m7["instructions_per_call"]["mpc"], "limit": MPC_INSTRUCTION_LIMIT,
+                     "target": True})   # a speed target, reported (met or not), not a property the tests assert
     if m7:
         diff = {k: v["max_host_diff"] for k, v in m7["functions"].items()}
         rows.append({"figure": "Cortex-M7 double: largest difference from the host double build (relative)",

@@ -12,25 +12,32 @@ Written by `hexgen firmware report {config}` on {date} for robot `{robot}`; the 
 How each figure is obtained:
 - **Errors**: every target runs the same verification vectors (`hexgen.check.vectors`: {count} vectors,
   inputs and expected outputs from the independent references: NumPy Newton-Euler from the MDH rows,
-  quadprog on the force-distribution QP, the NumPy control law), embedded as constant tables in a test
-  image (`c_runtime/firmware/fw_vectors.c`). Model errors are relative (max |out - ref| / max |ref|);
+  quadprog on the force-distribution QP, the NumPy control law, quadprog on the NumPy condensing of the
+  MPC's horizon QP), embedded as constant tables in a test image (`c_runtime/firmware/fw_vectors.c`). Model errors are relative (max |out - ref| / max |ref|);
   force distribution (N) and control step (N, N*m) are absolute. "vs host" is the same measure against
   the host build of the same precision: 0 means bit-for-bit equal.
 - **Runs**: Cortex-M images under `qemu-system-arm` (mps2-an386 = Cortex-M4F, mps2-an500 = Cortex-M7),
-  pass/fail and figures through ARM semihosting; aarch64 Linux binaries under `qemu-aarch64`;
+  pass/fail and figures through ARM semihosting; the linker script gives 1 MiB of flash and the RAM of a
+  real part: 256 KiB on the M4F (a mid-range part), 512 KiB on the M7 (the 480-600 MHz M7 parts have
+  1 MiB: STM32H7, i.MX RT1062). The Cortex-M builds bound the MPC's workspace to the vectors' horizon
+  (hx_mpc.h's `-DHX_MPC_MAX_STEPS=10 -DHX_MPC_MAX_BLOCKS=` 10 x half the feet); the hosted builds keep
+  the default bounds (every foot in stance at every step), which does not change the arithmetic; aarch64 Linux binaries under `qemu-aarch64`;
   `host-sanitize` natively with AddressSanitizer + UndefinedBehaviorSanitizer.
 - **Flash / RAM** per entry point: an image that calls only that entry point
   (`c_runtime/firmware/fw_footprint.c`, `--gc-sections`) minus an image that calls none; flash =
-  .text + .rodata + .data, RAM = .data + .bss (the static workspaces of the force distribution and
-  the control step are in .bss). Library code (newlib libm, libgcc) is included.
+  .text + .rodata + .data, RAM = .data + .bss (the static workspaces of the force distribution,
+  the control step and the MPC are in .bss). `mpc` = hx_mpc_reference + hx_mpc_setup + hx_mpc_solve,
+  `mpc_legs` = hx_mpc_legs_step. Library code (newlib libm, libgcc) is included.
 - **Stack**: measured = stack painting in QEMU around one call (includes the runner's small dispatch
   frame); static = GCC `-fstack-usage` + `-fcallgraph-info` over the generated code and the runtime,
   each indirect kernel call charged the deepest kernel, libm leaves not included. The larger counts.
 - **Instructions per call**: on the Cortex-M targets counted in QEMU with `-icount shift=0` (one virtual nanosecond per guest
   instruction) through SysTick, calibrated against a loop of 2 000 000 instructions; averaged over 20
   calls of the first vector. Instructions, not cycles: a real Cortex-M4F at 168 MHz takes roughly as
-  many cycles plus flash wait states. On the host (x86-64): valgrind's callgrind. aarch64: qemu-aarch64
-  single-stepping with an execution log (one line per instruction).
+  many cycles plus flash wait states. The MPC's count is one iteration (hx_mpc_setup + hx_mpc_solve) of
+  its first vector. On the host (x86-64): valgrind's callgrind. aarch64: qemu-aarch64
+  single-stepping with an execution log (one line per instruction; not for the MPC, whose millions of
+  instructions would log ~0.3 GB per call).
 - **Heap / soft float**: `nm` of the linked control-step image has no malloc/calloc/realloc/free/sbrk;
   `objdump -d` of the float images shows no call to a double-precision helper (`__aeabi_d*`,
   `__*df3`, `__extendsfdf2`, `__truncdfsf2`).
@@ -46,7 +53,7 @@ def markdown(result: dict, config: str = "configs/hexapod_paper.toml", report: s
     targets = result["targets"]
     count = next((sum(f["vectors"] for f in t["functions"].values()) for t in targets.values()), 0)
     out = [INTRO.format(date=result["date"], robot=result["robot"], count=count, config=config, report=report)]
-    out.append("## Figures (issue 5)\n\n| figure | measured | limit | met |\n|---|---:|---:|---|")
+    out.append("## Figures (issues 5 and 26)\n\n| figure | measured | limit | met |\n|---|---:|---:|---|")
     for r in result["figures"]:
         v = r["value"]
         shown = f"{v:.2e}" if isinstance(v, float) else f"{v}"
@@ -74,7 +81,10 @@ def markdown(result: dict, config: str = "configs/hexapod_paper.toml", report: s
         out.append(f"| {f} | " + " | ".join(cells) + " |")
     out.append("\nTolerances: double 1e-9 (model), 1e-6 (N, N*m); float 1e-4 (model), 1e-3 (N, N*m); "
                "float forward dynamics under a foot load (`forward_dynamics_loaded`, tau nearly balancing "
-               "J^T f) 1e-3: the cancellation in M^-1 (tau + J^T f - H) costs float about 300x.\n")
+               "J^T f) 1e-3: the cancellation in M^-1 (tau + J^T f - H) costs float about 300x. MPC (one iteration: "
+               "`hx_mpc_setup` + `hx_mpc_solve` on a 10-step trot or tripod horizon, every step's forces relative to "
+               "the largest, against quadprog on the NumPy condensing): double 1e-8, float 3e-2 (float is good to "
+               "about cond(H) eps_float, cond(H) 1e5..1e6 from the force weight; docs/mpc.md).\n")
     for n in names:
         t = targets[n]
         if "footprint" not in t:

@@ -3,7 +3,7 @@ call graph, no heap, no double-precision soft-float helpers.
 
 - Flash / RAM: one image per entry point (c_runtime/firmware/fw_footprint.c, --gc-sections) minus an
   image without it, and one with all of them ("all": the whole library); flash = .text + .rodata + .data (its initial values live in flash), RAM = .data +
-  .bss (the static workspaces of the force distribution and the control step count here).
+  .bss (the static workspaces of the force distribution, the control step and the MPC count here).
 - Stack: GCC's -fstack-usage + -fcallgraph-info call graph of the generated code and the runtime,
   longest path from each entry point. The kernels are called through a table of function pointers
   (one per leg model); an indirect call is charged the deepest kernel. Library functions (libm,
@@ -22,12 +22,14 @@ from . import BuildError
 from .cross import Target, _run, build_image
 
 ENTRY_POINTS = ("fk", "jacobian", "jdot_qd", "mass_matrix", "kinetic_energy", "bias", "inverse_dynamics",
-                "forward_dynamics", "ik", "leg_kinematics", "leg_model", "robot_inverse_dynamics", "fdp", "control_step")
+                "forward_dynamics", "ik", "leg_kinematics", "leg_model", "robot_inverse_dynamics", "fdp", "control_step",
+                "mpc", "mpc_legs")
 PUBLIC_SYMBOL = {"fk": "hx_leg_fk", "jacobian": "hx_leg_jacobian", "jdot_qd": "hx_leg_jdot_qd",
                  "mass_matrix": "hx_leg_mass_matrix", "kinetic_energy": "hx_leg_kinetic_energy", "bias": "hx_leg_bias",
                  "inverse_dynamics": "hx_leg_inverse_dynamics", "forward_dynamics": "hx_leg_forward_dynamics",
                  "ik": "hx_leg_ik", "leg_kinematics": "hx_leg_kinematics", "leg_model": "hx_leg_model", "robot_inverse_dynamics": "hx_robot_inverse_dynamics",
-                 "fdp": "hx_fdp_solve", "control_step": "hx_control_step"}
+                 "fdp": "hx_fdp_solve", "control_step": "hx_control_step",
+                 "mpc": ("hx_mpc_reference", "hx_mpc_setup", "hx_mpc_solve"), "mpc_legs": "hx_mpc_legs_step"}
 HEAP_SYMBOLS = {"malloc", "calloc", "realloc", "free", "_sbrk", "sbrk", "_malloc_r", "_free_r"}
 SOFT_DOUBLE = re.compile(r"<(__aeabi_d\w*|__aeabi_f2d|__aeabi_l2d|__aeabi_ul2d|__aeabi_i2d|__aeabi_ui2d|"
                          r"__\w*df[23]\w*|__extendsfdf2|__truncdfsf2)>")
@@ -115,8 +117,10 @@ def static_stack(lib_dir: Path) -> dict:
         return stack.get(fn, 0) + best, sorted(set(path_outside) | set(outside))
 
     out = {}
-    for entry, symbol in PUBLIC_SYMBOL.items():
-        if symbol in stack:
-            d, outside = depth(symbol, ())
-            out[entry] = {"bytes": d, "outside_graph": outside}
+    for entry, symbols in PUBLIC_SYMBOL.items():   # an entry called as several functions: the deepest
+        for symbol in (symbols,) if isinstance(symbols, str) else symbols:
+            if symbol in stack:
+                d, outside = depth(symbol, ())
+                if d >= out.get(entry, {}).get("bytes", -1):
+                    out[entry] = {"bytes": d, "outside_graph": outside}
     return out
