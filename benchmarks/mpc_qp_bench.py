@@ -154,37 +154,55 @@ def recorded_qps(count: int):
 
 
 class HexgenMpc:
-    """The generated hx_mpc_setup + hx_mpc_solve of A1, timed in C (mpc_harness.c); setup reported apart."""
+    """The generated hx_mpc_setup + hx_mpc_solve of A1, timed in C (mpc_harness.c); setup reported apart.
+    warm: each plan warm-started from the previous recorded plan's active set (the harness sets up and solves
+    the previous plan in the same workspace before each timed call)."""
     needs_inputs = True
 
-    def __init__(self, gen: Path, sc, srb):
-        self.name = "hexgen hx_mpc (generated C), cold"
-        self.sc, self.srb, self.setup_times = sc, srb, []
+    def __init__(self, gen: Path, sc, srb, warm: bool = False):
+        self.name = f"hexgen hx_mpc (generated C), {'warm' if warm else 'cold'}"
+        self.sc, self.srb, self.setup_times, self.warm, self.prev, self.warm_used = sc, srb, [], warm, None, []
         runtime = ROOT / "c_runtime"
         so = BUILD / "libmpc_harness.so"
-        sources = [str(p) for p in sorted(Path(gen).glob("*.c"))] + [str(runtime / f) for f in ("hx_qp.c", "hx_qp_warm.c", "hx_runtime.c")]
-        subprocess.run(["cc", "-O3", "-march=native", "-std=c99", "-fPIC", "-shared", "-D_POSIX_C_SOURCE=199309L",
-                        f"-I{gen}", f"-I{runtime}", f"-I{ROOT / 'benchmarks'}", str(ROOT / "benchmarks" / "mpc_harness.c"),
-                        *sources, "-o", str(so), "-lm"], check=True)
+        if not so.exists() or not warm:
+            sources = [str(p) for p in sorted(Path(gen).glob("*.c"))] + [str(runtime / f) for f in ("hx_qp.c", "hx_qp_warm.c", "hx_runtime.c")]
+            subprocess.run(["cc", "-O3", "-march=native", "-std=c99", "-fPIC", "-shared", "-D_POSIX_C_SOURCE=199309L",
+                            f"-I{gen}", f"-I{runtime}", f"-I{ROOT / 'benchmarks'}", str(ROOT / "benchmarks" / "mpc_harness.c"),
+                            *sources, "-o", str(so), "-lm"], check=True)
         from hexgen.runtime.mpc import _structs
         self.Model, _, self.Input, _, _ = _structs(4, ctypes.c_double)
         self.lib = ctypes.CDLL(str(so))
-        self.lib.bench_hx_mpc.restype = ctypes.c_int
+        self.lib.bench_hx_mpc.restype = self.lib.bench_hx_mpc_warm.restype = ctypes.c_int
 
-    def solve_inputs(self, inputs, qp):
+    def _input(self, inputs, warm: bool):
         d = ctypes.POINTER(ctypes.c_double)
         sc = self.sc
         arrays = [np.ascontiguousarray(np.asarray(inputs[k], float).reshape(-1)) for k in ("x0", "x_ref", "feet")]
         weights = np.ascontiguousarray(sc.weights, float)
         on = np.ascontiguousarray(np.asarray(inputs["stance"], np.uint8).reshape(-1))
-        model = self.Model(self.srb.mass, (ctypes.c_double * 3)(*self.srb.com), (ctypes.c_double * 9)(*self.srb.inertia.reshape(-1)))
+        keep = (arrays, weights, on)   # the C struct points into these
         inp = self.Input(len(inputs["x_ref"]), sc.mpc_step, arrays[0].ctypes.data_as(d), arrays[1].ctypes.data_as(d),
                          on.ctypes.data_as(ctypes.POINTER(ctypes.c_ubyte)), arrays[2].ctypes.data_as(d),
-                         weights.ctypes.data_as(d), sc.force_weight, sc.mu_plan, sc.pyramid_sides, sc.f_min, sc.f_max)
+                         weights.ctypes.data_as(d), sc.force_weight, sc.mu_plan, sc.pyramid_sides, sc.f_min, sc.f_max,
+                         None, None, None, int(warm))
+        return inp, keep
+
+    def solve_inputs(self, inputs, qp):
+        d = ctypes.POINTER(ctypes.c_double)
+        model = self.Model(self.srb.mass, (ctypes.c_double * 3)(*self.srb.com), (ctypes.c_double * 9)(*self.srb.inertia.reshape(-1)))
+        inp, keep = self._input(inputs, self.warm)
         f = np.zeros(3 * 4 * len(inputs["x_ref"]))
-        setup, solve, it = ctypes.c_double(), ctypes.c_double(), ctypes.c_int()
-        status = self.lib.bench_hx_mpc(ctypes.byref(model), ctypes.byref(inp), 5, ctypes.byref(setup), ctypes.byref(solve),
-                                       f.ctypes.data_as(d), ctypes.byref(it))
+        setup, solve, it, used = ctypes.c_double(), ctypes.c_double(), ctypes.c_int(), ctypes.c_int()
+        if self.warm and self.prev is not None:
+            prev, keep_prev = self._input(self.prev, False)
+            status = self.lib.bench_hx_mpc_warm(ctypes.byref(model), ctypes.byref(prev), ctypes.byref(inp), 5,
+                                                ctypes.byref(setup), ctypes.byref(solve), f.ctypes.data_as(d),
+                                                ctypes.byref(it), ctypes.byref(used))
+        else:
+            status = self.lib.bench_hx_mpc(ctypes.byref(model), ctypes.byref(inp), 5, ctypes.byref(setup), ctypes.byref(solve),
+                                           f.ctypes.data_as(d), ctypes.byref(it))
+        self.prev = inputs
+        self.warm_used.append(used.value)
         self.setup_times.append(setup.value * 1e-9)
         U = np.concatenate([f.reshape(-1, 4, 3)[k, i] for k, i in qp.blocks]) if qp.blocks else np.zeros(0)
         return (U if status == 0 else None), solve.value * 1e-9
@@ -350,7 +368,7 @@ def main(argv=None) -> int:
     else:
         qps, sc, srb, gen = recorded_qps(args.qps)
         source = "recorded from a 3 s trot of configs/trot_a1.toml"
-        extra = [HexgenMpc(gen, sc, srb)]
+        extra = [HexgenMpc(gen, sc, srb), HexgenMpc(gen, sc, srb, warm=True)]
     qps = [(i, q) for i, q in qps if len(q.g) > 0]
     n, m = max(len(q.g) for _, q in qps), max(len(q.d) for _, q in qps)
     print(f"A1 trot ({source}): {len(qps)} horizon QPs, up to {n} unknowns and {m} inequality rows")
@@ -363,21 +381,44 @@ def main(argv=None) -> int:
         for r in range(args.runs):
             per_run.append(run(qps, refs, contenders, r))
     records = []
-    print(f"{'solver':<32} {'median us (3 runs)':>22} {'p99 us':>16} {'max rel. error':>15} {'failed':>7}")
+    # the plans of the gait (some foot swings within the horizon) apart from those standing still (every foot
+    # down throughout: 120 unknowns, the largest QPs, 25 % of the first 2 s)
+    gait = np.array([bool(np.any(np.asarray(inp["stance"]) == 0)) if isinstance(inp, dict) else True for inp, _ in qps])
+    print(f"{'solver':<36} {'median us (3 runs)':>20} {'p99 us':>16} {'gait: median':>16} {'gait: p99':>16} "
+          f"{'max rel. err':>12} {'failed':>6}")
+
+    def span(values):
+        return f"{min(values):>7.1f}-{max(values):<7.1f}"
     for c in contenders:
-        med = [1e6 * statistics.median(t[c.name]) for t, _, _ in per_run]
-        p99 = [1e6 * float(np.quantile(t[c.name], 0.99)) for t, _, _ in per_run]
+        rows = {}
+        for label, mask in (("all", np.ones(len(qps), bool)), ("gait", gait)):
+            sel = [np.asarray(t[c.name])[mask] for t, _, _ in per_run]
+            rows[label] = ([1e6 * float(np.median(s)) for s in sel], [1e6 * float(np.quantile(s, 0.99)) for s in sel])
         err = max((max(e[c.name]) if e[c.name] else float("nan")) for _, e, _ in per_run)
         failed = max(f[c.name] for _, _, f in per_run)
-        print(f"{c.name:<32} {min(med):>9.1f} - {max(med):<9.1f} {min(p99):>7.1f} - {max(p99):<7.1f} {err:>15.2e} {failed:>7}")
-        records.append({"solver": c.name, "median_us": med, "p99_us": p99, "max_rel_error": err, "failed": failed,
+        print(f"{c.name:<36} {span(rows['all'][0]):>20} {span(rows['all'][1]):>16} {span(rows['gait'][0]):>16} "
+              f"{span(rows['gait'][1]):>16} {err:>12.2e} {failed:>6}")
+        records.append({"solver": c.name, "median_us": rows["all"][0], "p99_us": rows["all"][1],
+                        "gait_median_us": rows["gait"][0], "gait_p99_us": rows["gait"][1], "gait_qps": int(gait.sum()),
+                        "max_rel_error": err, "failed": failed,
                         "qps": len(qps), "unknowns": n, "rows": m, "source": source, "date": time.strftime("%Y-%m-%d")})
     for c in extra:
         per = len(c.setup_times) // max(args.runs, 1)
-        med = [1e6 * statistics.median(c.setup_times[r * per:(r + 1) * per]) for r in range(args.runs)]
-        print(f"{'  its hx_mpc_setup (apart)':<32} {min(med):>9.1f} - {max(med):<9.1f}")
-        records.append({"solver": "hexgen hx_mpc_setup (generated C)", "median_us": med, "qps": len(qps), "source": source,
-                        "date": time.strftime("%Y-%m-%d")})
+        solves = [np.asarray(tm[c.name]) for tm, _, _ in per_run]
+        setups = [np.asarray(c.setup_times[r * per:(r + 1) * per]) for r in range(args.runs)]
+        med = [1e6 * float(np.median(s)) for s in setups]
+        total = [1e6 * float(np.median(s + v)) for s, v in zip(setups, solves)]
+        total_p99 = [1e6 * float(np.quantile(s + v, 0.99)) for s, v in zip(setups, solves)]
+        gait_total = [1e6 * float(np.median((s + v)[gait])) for s, v in zip(setups, solves)]
+        gait_total_p99 = [1e6 * float(np.quantile((s + v)[gait], 0.99)) for s, v in zip(setups, solves)]
+        used = float(np.mean(c.warm_used)) if c.warm else 0.0
+        print(f"{'  its setup (apart)':<36} {span(med):>20}")
+        print(f"{'  setup + solve':<36} {span(total):>20} {span(total_p99):>16} {span(gait_total):>16} "
+              f"{span(gait_total_p99):>16}" + (f"   guess kept in {100 * used:.0f} % of plans" if c.warm else ""))
+        records.append({"solver": c.name.replace("hx_mpc", "hx_mpc_setup"), "median_us": med,
+                        "total_median_us": total, "total_p99_us": total_p99, "gait_total_median_us": gait_total,
+                        "gait_total_p99_us": gait_total_p99, "warm_guess_kept": used, "qps": len(qps),
+                        "source": source, "date": time.strftime("%Y-%m-%d")})
     merge("mpc_qp" if args.synthetic else "mpc_qp_recorded", records)
     return 0
 

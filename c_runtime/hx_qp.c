@@ -88,7 +88,7 @@ static void columns_times(const hx_real *J, int n, int from, const hx_real *a, h
 
 /* a . b with four partial sums: the Cholesky's dot products are its whole cost, and one running sum is a
  * chain of dependent additions the compiler may not reorder (no -ffast-math) */
-static hx_real dot4(const hx_real *a, const hx_real *b, int n) {
+hx_real hx_qp_dot(const hx_real *a, const hx_real *b, int n) {
   hx_real s0 = 0, s1 = 0, s2 = 0, s3 = 0;
   int k = 0;
   for (; k + 4 <= n; k += 4) {
@@ -101,6 +101,18 @@ static hx_real dot4(const hx_real *a, const hx_real *b, int n) {
   return (s0 + s1) + (s2 + s3);
 }
 
+int hx_qp_cholesky(const hx_real *H, int n, hx_real *L, hx_real *inv) {
+  int i, j;
+  for (j = 0; j < n; ++j) {
+    const hx_real s = H[j * n + j] - hx_qp_dot(L + j * n, L + j * n, j);
+    if (!(s > 0)) return -1;
+    L[j * n + j] = hx_sqrt(s);
+    inv[j] = 1 / L[j * n + j];   /* one division per column, not one per entry */
+    for (i = j + 1; i < n; ++i) L[i * n + j] = (H[i * n + j] - hx_qp_dot(L + i * n, L + j * n, j)) * inv[j];
+  }
+  return 0;
+}
+
 /* Factor H = L L^T and set J = L^-T (J = I when H is NULL). Returns 0, or -1 if H is not positive definite. */
 static int init_factor(const hx_qp_problem *p, const hx_qp_space *w) {
   int n = p->n, i, j, k;
@@ -110,13 +122,7 @@ static int init_factor(const hx_qp_problem *p, const hx_qp_space *w) {
     for (i = 0; i < n; ++i) w->J[i * n + i] = 1;
     return 0;
   }
-  for (j = 0; j < n; ++j) {
-    const hx_real s = p->H[j * n + j] - dot4(L + j * n, L + j * n, j);
-    if (!(s > 0)) return -1;
-    L[j * n + j] = hx_sqrt(s);
-    inv[j] = 1 / L[j * n + j];   /* one division per column, not one per entry */
-    for (i = j + 1; i < n; ++i) L[i * n + j] = (p->H[i * n + j] - dot4(L + i * n, L + j * n, j)) * inv[j];
-  }
+  if (hx_qp_cholesky(p->H, n, L, inv) != 0) return -1;
   /* J = L^-T: solve L^T J = I column by column; J is upper triangular, so column j has entries 0..j.
    * Backward substitution by L's rows: once entry k is known, k's share leaves the entries above it (an
    * axpy over the contiguous row k of L, not a dot product down its column). */

@@ -91,6 +91,13 @@ int hx_qp_solve(const hx_qp_problem *p, hx_qp_work *w, hx_real *x, hx_real *y, i
 /* hx_qp_solve in a caller's arrays (sizes s->n_max, s->m_max; HX_QP_BAD_SIZE beyond them). */
 int hx_qp_solve_in(const hx_qp_problem *p, const hx_qp_space *s, hx_real *x, hx_real *y, int *iterations);
 
+/* The dense algebra the solver is built on, for callers that solve beside it (hx_mpc's warm start):
+ * a . b over n entries with four partial sums (a fixed order: the same bits on every target), and
+ * H = L L^T for a symmetric positive definite n x n H (row-major; L's lower triangle written, its upper one
+ * untouched; inv[j] = 1 / L_jj). hx_qp_cholesky returns 0, or -1 when H is not positive definite. */
+hx_real hx_qp_dot(const hx_real *a, const hx_real *b, int n);
+int hx_qp_cholesky(const hx_real *H, int n, hx_real *L, hx_real *inv);
+
 /*
  * Warm start for a sequence of similar problems (a controller's force distribution, period after
  * period): guess[0..n_guess-1] are the inequalities (0-based among the inequalities) expected active,

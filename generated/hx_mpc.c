@@ -204,6 +204,8 @@ int hx_mpc_setup(const hx_mpc_model *model, const hx_mpc_input *in, hx_mpc_works
   ws->steps = N;
   ws->n = n;
   ws->m = m;
+  ws->per_foot = per_foot;
+  ws->warm = in->warm_start != 0;
   ws->f_max = in->f_max;
   ws->mu = in->mu;
 
@@ -253,7 +255,7 @@ int hx_mpc_setup(const hx_mpc_model *model, const hx_mpc_input *in, hx_mpc_works
   b = 0;
   for (k = 0; k < N; ++k) {
     const hx_real *Bk = ws->B + k * NS * n;
-    int cols, r;
+    int cols, r, used = 0, rows[NS];
     while (b < n / 3 && ws->block_step[b] <= k) ++b;
     cols = 3 * b;
     for (r = 0; r < NS; ++r) {
@@ -261,12 +263,21 @@ int hx_mpc_setup(const hx_mpc_model *model, const hx_mpc_input *in, hx_mpc_works
       const hx_real *row = Bk + r * n;
       const hx_real e = w * (ws->x_free[k * NS + r] - in->x_ref[k * NS + r]);
       if (w == 0) continue;
+      rows[used++] = r;
+      for (i = 0; i < cols; ++i) ws->g[i] += e * row[i];
+    }
+    /* the weighted rows four at a time: each pass over H's triangle adds four rank-one terms, so H is loaded
+     * and stored a quarter as often (the update is bound by memory, not arithmetic) */
+    for (r = 0; r < used; r += 4) {
+      const int left = used - r;
+      const hx_real *r0 = Bk + rows[r] * n, *r1 = left > 1 ? Bk + rows[r + 1] * n : r0;
+      const hx_real *r2 = left > 2 ? Bk + rows[r + 2] * n : r0, *r3 = left > 3 ? Bk + rows[r + 3] * n : r0;
+      const hx_real w0 = in->weights[rows[r]], w1 = left > 1 ? in->weights[rows[r + 1]] : 0;
+      const hx_real w2 = left > 2 ? in->weights[rows[r + 2]] : 0, w3 = left > 3 ? in->weights[rows[r + 3]] : 0;
       for (i = 0; i < cols; ++i) {
-        const hx_real wi = w * row[i];
+        const hx_real a0 = w0 * r0[i], a1 = w1 * r1[i], a2 = w2 * r2[i], a3 = w3 * r3[i];
         hx_real *Hi = ws->H + i * n;
-        if (wi == 0) continue;
-        for (j = 0; j <= i; ++j) Hi[j] += wi * row[j];
-        ws->g[i] += e * row[i];
+        for (j = 0; j <= i; ++j) Hi[j] += a0 * r0[j] + a1 * r1[j] + a2 * r2[j] + a3 * r3[j];
       }
     }
   }

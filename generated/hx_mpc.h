@@ -64,7 +64,10 @@ extern "C" {
 #endif
 #define HX_MPC_MAX_N (3 * HX_MPC_MAX_BLOCKS)
 /* rows per stance foot and step: the pyramid, the two normal bounds, two per joint torque limit */
-#define HX_MPC_MAX_M ((HX_FDP_MAX_SIDES + 2 + 2 * HX_LEG_DOF) * HX_MPC_MAX_BLOCKS)
+#define HX_MPC_ROWS_PER_FOOT (HX_FDP_MAX_SIDES + 2 + 2 * HX_LEG_DOF)
+#define HX_MPC_MAX_M (HX_MPC_ROWS_PER_FOOT * HX_MPC_MAX_BLOCKS)
+/* Most repairs of a warm start's guess before the cold solve takes over (see hx_mpc_solve). */
+#define HX_MPC_WARM_REPAIRS 6
 /* Relative tolerance of hx_mpc_solve's HX_OK check (see there). */
 #define HX_MPC_CHECK_TOL 1e-8
 
@@ -115,13 +118,18 @@ typedef struct {
                                     * world axes); NULL: no torque rows */
   const hx_real *tau_offset;     /* [HX_NUM_JOINTS] torque the joints spend besides the foot force (N*m); NULL: zeros */
   const hx_real *tau_max;        /* [HX_NUM_JOINTS] limits (N*m, > 0); NULL: the description's */
+  int warm_start;                /* 1: hx_mpc_solve first tries the active set of the last successful solve in
+                                  * this workspace (the previous plan's), see there; 0: cold */
 } hx_mpc_input;
 
 /* Caller-provided scratch memory: the condensed QP and the solver's arrays (no heap; one per concurrent
  * caller; about 1007 KiB for this robot at the default bounds). */
 typedef struct {
   int ready;                          /* 1 after a successful hx_mpc_setup */
-  int steps, n, m;                    /* horizon, unknowns, inequality rows */
+  int steps, n, m, per_foot, warm;    /* horizon, unknowns, inequality rows, rows per block, warm start asked */
+  /* the active rows of the last successful solve, by (step, foot, row): the warm start's guess */
+  int warm_ready, warm_per_foot;
+  unsigned char warm_rows[HX_MPC_MAX_STEPS * HX_NUM_LEGS * HX_MPC_ROWS_PER_FOOT];
   hx_real f_max, mu;                  /* the setup's, for the check */
   hx_real row_scale[HX_MPC_MAX_M];    /* each row's tolerance unit (N or N*m) for the check */
   int block_step[HX_MPC_MAX_BLOCKS], block_foot[HX_MPC_MAX_BLOCKS];
@@ -143,7 +151,8 @@ typedef struct {
   hx_real horizon[HX_MPC_MAX_STEPS * HX_NUM_LEGS * 3];         /* every step's, [k][foot][3]; 0 past `steps` */
   hx_real predicted[HX_MPC_MAX_STEPS * HX_MPC_STATE];          /* the states x_1 .. x_steps the model predicts under them */
   hx_real objective;                                           /* 1/2 U^T H U + g^T U (the cost less its constant) */
-  int unknowns, rows, iterations;                              /* QP size and active-set steps */
+  int unknowns, rows, iterations;                              /* QP size and active-set steps (warm: repairs) */
+  int warm;                                                    /* 1: the warm start's guess gave the optimum */
 } hx_mpc_output;
 
 /*
@@ -163,6 +172,11 @@ int hx_mpc_setup(const hx_mpc_model *model, const hx_mpc_input *in, hx_mpc_works
  * within HX_MPC_CHECK_TOL times its scale (1 + tau_max + |tau_offset| + |J column| f_max, N*m), the multipliers
  * are >= 0 and their rows active within that tolerance, and the optimality condition H U + g = C^T y
  * holds within HX_MPC_CHECK_TOL of the sum of its terms' magnitudes, row by row -- so U is the minimiser.
+ * Warm start (setup's warm_start = 1): the rows active in the last successful solve in this workspace, matched
+ * by (step, foot, row), are taken as equalities and solved through the Schur complement of H; a negative
+ * multiplier leaves the set and the most violated row enters, up to HX_MPC_WARM_REPAIRS times. The guess is
+ * kept only if it passes the check above; otherwise the cold dual active-set solve runs, so a wrong or stale
+ * guess costs time, never correctness. out->warm tells which path gave the answer.
  * Returns HX_OK; HX_ERR_NULL; HX_ERR_BAD_PARAMETER (no successful setup in ws); HX_ERR_SINGULAR (H not
  * positive definite in this precision); HX_ERR_INFEASIBLE; HX_ERR_MAX_ITER; HX_ERR_NONFINITE_OUTPUT;
  * HX_ERR_INACCURATE (the check above failed). On any status but HX_OK `out` is zeroed.

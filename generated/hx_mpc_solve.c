@@ -24,11 +24,205 @@ static int bad_solve(hx_mpc_output *out, int status) {
   return status;
 }
 
-int hx_mpc_solve(hx_mpc_workspace *ws, hx_mpc_output *out) {
+/* x <- L^-1 x for x zero before `from` (the rows of a compact constraint start at their block); inv[i] = 1 / L_ii. */
+static void forward(const hx_real *L, const hx_real *inv, int n, hx_real *x, int from) {
+  int i;
+  for (i = from; i < n; ++i) x[i] = (x[i] - hx_qp_dot(L + i * n + from, x + from, i - from)) * inv[i];
+}
+
+/* x <- L^-T x, by axpys over L's rows (contiguous in row-major storage). */
+static void backward(const hx_real *L, const hx_real *inv, int n, hx_real *x) {
+  int i, j;
+  for (i = n - 1; i >= 0; --i) {
+    const hx_real *Li = L + i * n;
+    const hx_real xi = x[i] * inv[i];
+    x[i] = xi;
+    for (j = 0; j < i; ++j) x[j] -= Li[j] * xi;
+  }
+}
+
+static hx_real row_slack(const hx_mpc_workspace *ws, int row, const hx_real *U) {
+  const hx_real *c3 = ws->C3 + 3 * row, *f = U + ws->Ccol[row];
+  return c3[0] * f[0] + c3[1] * f[1] + c3[2] * f[2] - ws->d[row];
+}
+
+/* V's column for the row act[a]: L^-1 C_row^T, zero above the row's block. */
+static void warm_column(const hx_mpc_workspace *ws, hx_real *v, int row) {
+  const int n = ws->n, col = ws->Ccol[row];
+  int i;
+  for (i = 0; i < n; ++i) v[i] = 0;
+  for (i = 0; i < 3; ++i) v[col + i] = ws->C3[3 * row + i];
+  forward(ws->J, ws->r, n, v, col);
+}
+
+/*
+ * The warm start (hx_mpc.h, hx_mpc_solve): the previous solve's active rows as equalities,
+ *   U = U0 + L^-T V y,  S y = d_W - C_W U0,  S = V^T V,  V = L^-1 C_W^T,  U0 = -H^-1 g  (H = L L^T),
+ * repaired up to HX_MPC_WARM_REPAIRS times. J holds L (r its reciprocal diagonal); R holds V (n x k, by columns)
+ * and after it S (k x k, np its reciprocal diagonal).
+ * Returns 1 with ws->U and ws->y set when every multiplier is >= 0 and every row holds within tol; 0 when
+ * the cold solve must run (no guess, a singular S, no room, or the repairs ran out).
+ */
+static int warm_solve(hx_mpc_workspace *ws, hx_real tol, int *repairs) {
+  const int n = ws->n, m = ws->m;
+  hx_real *V = ws->R, *U0 = ws->u, *y = ws->z, *t = ws->dv;
+  int *act = ws->active;
+  int k = 0, i, j, a, round;
+  if (!ws->warm_ready || ws->warm_per_foot != ws->per_foot || n == 0) return 0;
+  for (i = 0; i < m; ++i) ws->added[i] = 0;
+  for (i = 0; i < m; ++i) {
+    const int b = i / ws->per_foot;
+    if (ws->warm_rows[(ws->block_step[b] * NL + ws->block_foot[b]) * HX_MPC_ROWS_PER_FOOT + i % ws->per_foot]) {
+      if (k >= n) return 0;
+      act[k++] = i;
+      ws->added[i] = 1;
+    }
+  }
+  if (hx_qp_cholesky(ws->H, n, ws->J, ws->r) != 0) return 0;
+  for (i = 0; i < n; ++i) U0[i] = -ws->g[i];
+  forward(ws->J, ws->r, n, U0, 0);
+  backward(ws->J, ws->r, n, U0);
+  for (a = 0; a < k; ++a) warm_column(ws, V + a * n, act[a]);
+  for (round = 0; round <= HX_MPC_WARM_REPAIRS; ++round) {
+    hx_real *S = V + k * n, worst;
+    int drop = -1, pick = -1;
+    if (k * n + k * k > n * n) return 0;   /* no room for V and S in R */
+    /* S = V^T V (lower triangle), factorised in place; its columns start at their rows' blocks */
+    for (a = 0; a < k; ++a) {
+      for (j = 0; j <= a; ++j) {
+        const int from = ws->Ccol[act[a]] > ws->Ccol[act[j]] ? ws->Ccol[act[a]] : ws->Ccol[act[j]];
+        S[a * k + j] = hx_qp_dot(V + a * n + from, V + j * n + from, n - from);
+      }
+    }
+    if (hx_qp_cholesky(S, k, S, ws->np) != 0) return 0;   /* dependent rows: the cold solve handles degeneracy */
+    for (a = 0; a < k; ++a) y[a] = -row_slack(ws, act[a], U0);   /* d_W - C_W U0 */
+    forward(S, ws->np, k, y, 0);
+    backward(S, ws->np, k, y);
+    for (i = 0; i < n; ++i) t[i] = 0;
+    for (a = 0; a < k; ++a) {
+      const hx_real *va = V + a * n;
+      for (i = ws->Ccol[act[a]]; i < n; ++i) t[i] += va[i] * y[a];
+    }
+    backward(ws->J, ws->r, n, t);
+    for (i = 0; i < n; ++i) ws->U[i] = U0[i] + t[i];
+    worst = 0;
+    for (a = 0; a < k; ++a) {
+      if (y[a] < worst) {
+        worst = y[a];
+        drop = a;
+      }
+    }
+    if (drop >= 0) {   /* leaves the set: the last row takes its place (V's columns are independent) */
+      ws->added[act[drop]] = 0;
+      --k;
+      act[drop] = act[k];
+      for (i = 0; i < n; ++i) V[drop * n + i] = V[k * n + i];
+      continue;
+    }
+    worst = -tol;
+    for (i = 0; i < m; ++i) {
+      hx_real s;
+      if (ws->added[i]) continue;
+      s = row_slack(ws, i, ws->U);
+      if (s < worst) {
+        worst = s;
+        pick = i;
+      }
+    }
+    if (pick < 0) {
+      for (i = 0; i < m; ++i) ws->y[i] = 0;
+      for (a = 0; a < k; ++a) ws->y[act[a]] = y[a];
+      *repairs = round;
+      return 1;
+    }
+    if (k >= n) return 0;
+    act[k] = pick;
+    ws->added[pick] = 1;
+    warm_column(ws, V + k * n, pick);
+    ++k;
+  }
+  return 0;
+}
+
+/* Remember the active rows by (step, foot, row) for the next plan's warm start. */
+static void remember_active(hx_mpc_workspace *ws) {
+  int i;
+  memset(ws->warm_rows, 0, sizeof ws->warm_rows);
+  for (i = 0; i < ws->m; ++i) {
+    const int b = i / ws->per_foot;
+    if (ws->y[i] > 0) ws->warm_rows[(ws->block_step[b] * NL + ws->block_foot[b]) * HX_MPC_ROWS_PER_FOOT + i % ws->per_foot] = 1;
+  }
+  ws->warm_per_foot = ws->per_foot;
+  ws->warm_ready = 1;
+}
+
+/* hx_mpc_solve's check (hx_mpc.h) of ws->U and ws->y: feasibility, multipliers >= 0 on active rows only,
+ * stationarity H U + g = C^T y; HX_OK or HX_ERR_INACCURATE, the objective into *objective. */
+static int check_solution(hx_mpc_workspace *ws, hx_real *objective) {
+  int i, j, k;
+  if (!hx_rt_all_finite(ws->U, ws->n) || !hx_rt_all_finite(ws->y, ws->m)) return HX_ERR_NONFINITE_OUTPUT;
+  for (i = 0; i < ws->m; ++i) {
+    const hx_real slack = row_slack(ws, i, ws->U), tol_i = HX_MPC_CHECK_TOL * ws->row_scale[i];
+    if (!(slack >= -tol_i) || !(ws->y[i] >= 0) || (ws->y[i] > 0 && !(slack <= tol_i))) return HX_ERR_INACCURATE;
+  }
+  /* r = H U + g - C^T y and the magnitudes of its terms, in the solver's vectors (free after the solve) */
+  *objective = 0;
+  for (i = 0; i < ws->n; ++i) {
+    hx_real t = ws->g[i], mag = hx_fabs(ws->g[i]);
+    const hx_real *Hi = ws->H + i * ws->n;
+    for (j = 0; j < ws->n; ++j) {
+      t += Hi[j] * ws->U[j];
+      mag += hx_fabs(Hi[j] * ws->U[j]);
+    }
+    *objective += ws->U[i] * ((hx_real)0.5 * (t - ws->g[i]) + ws->g[i]);
+    ws->dv[i] = t;
+    ws->z[i] = mag;
+  }
+  for (k = 0; k < ws->m; ++k) {
+    const int col = ws->Ccol[k];
+    if (ws->y[k] == 0) continue;
+    for (j = 0; j < 3; ++j) {
+      const hx_real t = ws->C3[3 * k + j] * ws->y[k];
+      ws->dv[col + j] -= t;
+      ws->z[col + j] += hx_fabs(t);
+    }
+  }
+  for (i = 0; i < ws->n; ++i) {
+    if (!(hx_fabs(ws->dv[i]) <= HX_MPC_CHECK_TOL * (1 + ws->z[i]))) return HX_ERR_INACCURATE;
+  }
+  return HX_OK;
+}
+
+/* The dual active-set solve of c_runtime/hx_qp.c in the workspace's arrays, its status as hexgen's. */
+static int cold_solve(hx_mpc_workspace *ws, hx_real tol, int *iterations) {
   hx_qp_problem p;
-  hx_real tol_min = 0;
-  int status, iterations = 0, i, j, k, b;
-  hx_real objective = 0;
+  int status;
+  p.n = ws->n;
+  p.me = 0;
+  p.mi = ws->m;
+  p.H = ws->H;
+  p.c = ws->g;
+  p.E = NULL;
+  p.e = NULL;
+  p.C = NULL;
+  p.C3 = ws->C3;
+  p.Ccol = ws->Ccol;
+  p.d = ws->d;
+  p.max_iter = 4 * (ws->n + ws->m);
+  p.tol = tol;
+  {
+    const hx_qp_space space = HX_QP_SPACE_OF(ws, HX_MPC_MAX_N, HX_MPC_MAX_M);
+    status = hx_qp_solve_in(&p, &space, ws->U, ws->y, iterations);
+  }
+  if (status == HX_QP_NOT_CONVEX) return HX_ERR_SINGULAR;
+  if (status == HX_QP_INFEASIBLE) return HX_ERR_INFEASIBLE;
+  if (status == HX_QP_MAX_ITER) return HX_ERR_MAX_ITER;
+  return status == HX_QP_OK ? HX_OK : HX_ERR_NONFINITE_OUTPUT;
+}
+
+int hx_mpc_solve(hx_mpc_workspace *ws, hx_mpc_output *out) {
+  hx_real tol_min = 0, objective = 0, tol;
+  int status = HX_OK, iterations = 0, warm = 0, i, j, k, b;
   if (out == NULL) return HX_ERR_NULL;
   if (ws == NULL) return bad_solve(out, HX_ERR_NULL);
   if (ws->ready != 1) return bad_solve(out, HX_ERR_BAD_PARAMETER);
@@ -36,66 +230,21 @@ int hx_mpc_solve(hx_mpc_workspace *ws, hx_mpc_output *out) {
   for (i = 0; i < ws->m; ++i) {
     if (i == 0 || ws->row_scale[i] < tol_min) tol_min = ws->row_scale[i];
   }
+  tol = (hx_real)0.1 * HX_MPC_CHECK_TOL * tol_min;   /* one tolerance for rows in N and N*m: the tightest */
   out->unknowns = ws->n;
   out->rows = ws->m;
   if (ws->n > 0) {
-    p.n = ws->n;
-    p.me = 0;
-    p.mi = ws->m;
-    p.H = ws->H;
-    p.c = ws->g;
-    p.E = NULL;
-    p.e = NULL;
-    p.C = NULL;
-    p.C3 = ws->C3;
-    p.Ccol = ws->Ccol;
-    p.d = ws->d;
-    p.max_iter = 4 * (ws->n + ws->m);
-    p.tol = (hx_real)0.1 * HX_MPC_CHECK_TOL * tol_min;   /* one tolerance for rows in N and N*m: the tightest */
-    {
-      const hx_qp_space space = HX_QP_SPACE_OF(ws, HX_MPC_MAX_N, HX_MPC_MAX_M);
-      status = hx_qp_solve_in(&p, &space, ws->U, ws->y, &iterations);
-    }
-    if (status == HX_QP_NOT_CONVEX) return bad_solve(out, HX_ERR_SINGULAR);
-    if (status == HX_QP_INFEASIBLE) return bad_solve(out, HX_ERR_INFEASIBLE);
-    if (status == HX_QP_MAX_ITER) return bad_solve(out, HX_ERR_MAX_ITER);
-    if (status != HX_QP_OK) return bad_solve(out, HX_ERR_NONFINITE_OUTPUT);
-    if (!hx_rt_all_finite(ws->U, ws->n) || !hx_rt_all_finite(ws->y, ws->m)) {
-      return bad_solve(out, HX_ERR_NONFINITE_OUTPUT);
-    }
-    /* the check: feasibility, multipliers >= 0 on active rows only, stationarity H U + g = C^T y */
-    for (i = 0; i < ws->m; ++i) {
-      const hx_real *c3 = ws->C3 + 3 * i, *f = ws->U + ws->Ccol[i];
-      const hx_real slack = c3[0] * f[0] + c3[1] * f[1] + c3[2] * f[2] - ws->d[i];
-      const hx_real tol_i = HX_MPC_CHECK_TOL * ws->row_scale[i];
-      if (!(slack >= -tol_i) || !(ws->y[i] >= 0) || (ws->y[i] > 0 && !(slack <= tol_i))) {
-        return bad_solve(out, HX_ERR_INACCURATE);
+    warm = ws->warm && warm_solve(ws, tol, &iterations) && check_solution(ws, &objective) == HX_OK;
+    if (!warm) {
+      iterations = 0;
+      status = cold_solve(ws, tol, &iterations);
+      if (status == HX_OK) status = check_solution(ws, &objective);
+      if (status != HX_OK) {
+        ws->warm_ready = 0;
+        return bad_solve(out, status);
       }
     }
-    /* r = H U + g - C^T y and the magnitudes of its terms, in the solver's vectors (free after the solve) */
-    for (i = 0; i < ws->n; ++i) {
-      hx_real t = ws->g[i], mag = hx_fabs(ws->g[i]);
-      const hx_real *Hi = ws->H + i * ws->n;
-      for (j = 0; j < ws->n; ++j) {
-        t += Hi[j] * ws->U[j];
-        mag += hx_fabs(Hi[j] * ws->U[j]);
-      }
-      objective += ws->U[i] * ((hx_real)0.5 * (t - ws->g[i]) + ws->g[i]);
-      ws->dv[i] = t;
-      ws->z[i] = mag;
-    }
-    for (k = 0; k < ws->m; ++k) {
-      const int col = ws->Ccol[k];
-      if (ws->y[k] == 0) continue;
-      for (j = 0; j < 3; ++j) {
-        const hx_real t = ws->C3[3 * k + j] * ws->y[k];
-        ws->dv[col + j] -= t;
-        ws->z[col + j] += hx_fabs(t);
-      }
-    }
-    for (i = 0; i < ws->n; ++i) {
-      if (!(hx_fabs(ws->dv[i]) <= HX_MPC_CHECK_TOL * (1 + ws->z[i]))) return bad_solve(out, HX_ERR_INACCURATE);
-    }
+    remember_active(ws);
   }
   for (b = 0; b < ws->n / 3; ++b) {
     const int step = ws->block_step[b], foot = ws->block_foot[b];
@@ -114,6 +263,7 @@ int hx_mpc_solve(hx_mpc_workspace *ws, hx_mpc_output *out) {
   }
   out->objective = objective;
   out->iterations = iterations;
+  out->warm = warm;
   if (!hx_rt_all_finite(out->predicted, ws->steps * NS) || !finite(objective)) return bad_solve(out, HX_ERR_NONFINITE_OUTPUT);
   return HX_OK;
 }

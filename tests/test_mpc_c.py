@@ -424,3 +424,81 @@ def test_a_firmware_bound_on_the_workspace(quadruped, tmp_path):
     assert _plan(lib, model, p).status == HX_OK
     refused = _plan(small, model, p)
     assert refused.status == HX_ERR_BAD_PARAMETER and np.all(refused.horizon == 0) and np.all(refused.f == 0)
+
+
+def _daqp_forces(srb, p, legs=4):
+    import daqp
+    from hexgen.check.mpc_reference import horizon_qp
+    qp = horizon_qp(srb, p["x0"], p["x_ref"], p["stance"], p["feet"], p["dt"], p["weights"], p["force_weight"], p["mu"],
+                    p["f_min"], p["f_max"], p["sides"])
+    U, _, flag, _ = daqp.solve(qp.H, qp.g, qp.C, np.full(len(qp.d), 1e30), qp.d, np.zeros(len(qp.d), dtype=np.int32))
+    assert flag == 1
+    return qp.forces(U, legs)
+
+
+def test_the_warm_start_gives_the_optimum_whatever_its_guess(quadruped, float_quadruped):
+    """Sequences of plans as a controller makes them (the state and feet drifting, the schedule sliding by a step
+    now and then), each warm-started from the one before: every plan is DAQP's optimum on the NumPy condensing
+    (1e-9, like the cold path), the guess is used in most plans (else this test would not test it), and a guess
+    from an unrelated problem -- other rows per foot (torque rows), f_max so low that most rows bind, a stand --
+    still gives the optimum (through repairs or the cold solve). Float: within its budget of the optimum."""
+    robot, _, lib = quadruped
+    srb = centroidal_model(robot)
+    model = (srb.mass, srb.com, srb.inertia)
+    rng = np.random.default_rng(23)
+    used = plans = 0
+    worst = worst_float = 0.0
+    for _ in range(6):
+        p, _ = _random_problem(rng)
+        p["stance"] = _schedule("trot", 10, rng)
+        for step in range(8):
+            p = dict(p, x0=p["x0"] + np.r_[rng.normal(0, 0.005, 12), 0.0],
+                     feet=p["feet"] + rng.normal(0, 0.002, p["feet"].shape))
+            if step % 3 == 2:   # the horizon slides: the schedule moves by one step
+                p["stance"] = np.vstack([p["stance"][1:], p["stance"][-2:-1]])
+            got = _plan(lib, model, p) if step == 0 else lib.mpc_plan(
+                model, p["x0"], p["x_ref"], p["stance"], p["feet"], p["dt"], p["weights"], p["force_weight"], p["mu"],
+                p["f_min"], p["f_max"], p["sides"], warm_start=True)
+            assert got.status == HX_OK, lib.status_string(got.status)
+            want = _daqp_forces(srb, p)
+            worst = max(worst, np.abs(got.horizon - want).max() / np.abs(want).max())
+            plans += step > 0
+            used += got.warm
+            if step == 0:
+                float_quadruped.mpc_plan(model, p["x0"], p["x_ref"], p["stance"], p["feet"], p["dt"], p["weights"],
+                                         p["force_weight"], p["mu"], p["f_min"], p["f_max"], p["sides"])
+            else:
+                low = float_quadruped.mpc_plan(model, p["x0"], p["x_ref"], p["stance"], p["feet"], p["dt"], p["weights"],
+                                               p["force_weight"], p["mu"], p["f_min"], p["f_max"], p["sides"], warm_start=True)
+                assert low.status == HX_OK
+                from hexgen.check.mpc_reference import horizon_qp
+                qp = horizon_qp(srb, p["x0"], p["x_ref"], p["stance"], p["feet"], p["dt"], p["weights"], p["force_weight"],
+                                p["mu"], p["f_min"], p["f_max"], p["sides"])
+                budget = FLOAT_BUDGET * np.linalg.cond(qp.H) * float(np.finfo(np.float32).eps) + 1e-5
+                worst_float = max(worst_float, np.abs(low.horizon - want).max() / np.abs(want).max() / budget)
+    assert worst <= 1e-9, worst
+    assert worst_float <= 1.0, worst_float
+    assert used >= 0.4 * plans, (used, plans)   # measured 24 of 42 (the sliding schedules defeat the rest)
+    # unrelated guesses
+    L, n = robot.num_legs, robot.leg_dof
+    for make_guess in ("torque", "tight", "stand"):
+        p, _ = _random_problem(rng)
+        p["stance"] = _schedule("trot", 10, rng)
+        q = dict(p)
+        extra = {}
+        if make_guess == "torque":
+            extra = dict(torque_jacobians=rng.uniform(-0.3, 0.3, (L, 3, n)), tau_max=np.full(L * n, 50.0))
+        elif make_guess == "tight":
+            q = dict(p, f_min=0.0, f_max=20.0)
+        else:
+            q = dict(p, stance=np.ones((10, 4), bool))
+        first = lib.mpc_plan(model, q["x0"], q["x_ref"], q["stance"], q["feet"], q["dt"], q["weights"], q["force_weight"],
+                             q["mu"], q["f_min"], q["f_max"], q["sides"], **extra)
+        assert first.status == HX_OK
+        got = lib.mpc_plan(model, p["x0"], p["x_ref"], p["stance"], p["feet"], p["dt"], p["weights"], p["force_weight"],
+                           p["mu"], p["f_min"], p["f_max"], p["sides"], warm_start=True)
+        assert got.status == HX_OK
+        want = _daqp_forces(srb, p)
+        assert np.abs(got.horizon - want).max() <= 1e-9 * np.abs(want).max(), make_guess
+        if make_guess == "torque":
+            assert got.warm == 0      # another row layout: the guess is not even tried

@@ -133,6 +133,7 @@ static int fw_run(const hx_vector *v, hx_real *out) {
       in.feet = p;
       p += S * HX_NUM_LEGS * 3;
       in.torque_jacobians = in.tau_offset = in.tau_max = NULL;
+      in.warm_start = 0;
       if (x[7] != 0) {
         in.torque_jacobians = p;
         in.tau_offset = p + HX_NUM_LEGS * 3 * HX_LEG_DOF;

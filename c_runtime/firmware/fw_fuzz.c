@@ -130,6 +130,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       in.torque_jacobians = (data[1] & 0x80) ? x + 26 : NULL;
       in.tau_offset = (data[1] & 0x40) ? x + 100 : NULL;
       in.tau_max = (data[1] & 0x20) ? x + 150 : NULL;
+      in.warm_start = (data[1] & 0x08) != 0;   /* the guess left by any earlier input */
       if (hx_mpc_setup(&hx_mpc_stand_model, &in, &mpc_work) == HX_OK && hx_mpc_solve(&mpc_work, &res) == HX_OK) {
         check(HX_OK, res.f, L);
         check(HX_OK, res.horizon, in.steps * L);

@@ -179,10 +179,10 @@ class MpcController:
                     feet[k, j] = (ground_feet[j] if stays else self.foothold_ahead(j, k, t, com, R, v, v_cmd)) - ref[k, 3:6]
         torque = self._torque_rows(s, R) if sc.torque_limits else (None, None, None)
         r = self.lib.mpc_plan(self.srb, x0, ref, sched, feet, dt, sc.weights, sc.force_weight, sc.mu_plan, sc.f_min,
-                              sc.f_max, sc.pyramid_sides, *torque)
+                              sc.f_max, sc.pyramid_sides, *torque, warm_start=True)   # from the last plan's active set
         if self.record is not None:
             self.record.append({"x0": x0, "x_ref": ref, "stance": sched, "feet": feet, "torque": torque,
-                                "f": r.horizon, "status": r.status})
+                                "f": r.horizon, "status": r.status, "warm": r.warm})
         self.plans += 1
         if r.status == HX_OK:
             self.plan = Plan(r.status, r.f, r.horizon, sched, r.iterations)

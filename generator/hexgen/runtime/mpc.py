@@ -26,6 +26,7 @@ class MpcResult:
     unknowns: int
     rows: int
     iterations: int
+    warm: int = 0     # 1: the warm start's guess (the previous solve's active set, repaired) was the optimum
 
 
 def _structs(legs: int, real):
@@ -41,12 +42,13 @@ def _structs(legs: int, real):
         _fields_ = [("steps", ctypes.c_int), ("dt", real), ("x0", ptr), ("x_ref", ptr),
                     ("stance", ctypes.POINTER(ctypes.c_ubyte)), ("feet", ptr), ("weights", ptr),
                     ("force_weight", real), ("mu", real), ("sides", ctypes.c_int), ("f_min", real), ("f_max", real),
-                    ("torque_jacobians", ptr), ("tau_offset", ptr), ("tau_max", ptr)]
+                    ("torque_jacobians", ptr), ("tau_offset", ptr), ("tau_max", ptr), ("warm_start", ctypes.c_int)]
 
     class Output(ctypes.Structure):
         _fields_ = [("f", real * (3 * legs)), ("horizon", real * (MAX_STEPS * legs * 3)),
                     ("predicted", real * (MAX_STEPS * STATE)), ("objective", real),
-                    ("unknowns", ctypes.c_int), ("rows", ctypes.c_int), ("iterations", ctypes.c_int)]
+                    ("unknowns", ctypes.c_int), ("rows", ctypes.c_int), ("iterations", ctypes.c_int),
+                    ("warm", ctypes.c_int)]
     class LegsInput(ctypes.Structure):
         _fields_ = [("q", ptr), ("qd", ptr), ("body_R", ptr), ("body_p", ptr), ("body_v", ptr), ("body_omega", ptr),
                     ("f_world", ptr), ("stance_mask", ctypes.c_uint), ("swing_start", ptr), ("swing_end", ptr),
@@ -112,10 +114,11 @@ class MpcCalls:
 
     def mpc_plan(self, model, x0, x_ref, stance, feet, dt: float, weights, force_weight: float, mu: float,
                  f_min: float, f_max: float, sides: int = 4, torque_jacobians=None, tau_offset=None,
-                 tau_max=None) -> MpcResult:
+                 tau_max=None, warm_start: bool = False) -> MpcResult:
         """hx_mpc_setup then hx_mpc_solve. model: (mass, com, inertia) as mpc_stand_model returns it;
         x_ref (N, 13); stance (N, L) of 0/1; feet (N, L, 3) relative to the CoM, world axes; torque_jacobians
-        (L, 3, dof) world axes for the torque-limit rows (None: none), tau_offset, tau_max (L * dof)."""
+        (L, 3, dof) world axes for the torque-limit rows (None: none), tau_offset, tau_max (L * dof);
+        warm_start: start from the active set of this library's last successful plan (hx_mpc_solve)."""
         self._need_mpc()
         mass, com, inertia = model
         L = self.num_legs
@@ -133,7 +136,8 @@ class MpcCalls:
         ptr = {k: v.ctypes.data_as(self._ptr) for k, v in arrays.items()}
         inp = self._mpc_input(N, float(dt), ptr["x0"], ptr["x_ref"], on.ctypes.data_as(ctypes.POINTER(ctypes.c_ubyte)),
                               ptr["feet"], ptr["weights"], float(force_weight), float(mu), int(sides), float(f_min),
-                              float(f_max), *[None if a is None else a.ctypes.data_as(self._ptr) for a in torque])
+                              float(f_max), *[None if a is None else a.ctypes.data_as(self._ptr) for a in torque],
+                              int(bool(warm_start)))
         out = self._mpc_output()
         status = self._lib.hx_mpc_setup(ctypes.byref(c_model), ctypes.byref(inp), self._mpc_work)
         if status == 0:
@@ -142,7 +146,7 @@ class MpcCalls:
         return MpcResult(status, np.array(out.f[:]).reshape(L, 3),
                          np.array(out.horizon[:]).reshape(MAX_STEPS, L, 3)[:steps],
                          np.array(out.predicted[:]).reshape(MAX_STEPS, STATE)[:steps], float(out.objective),
-                         int(out.unknowns), int(out.rows), int(out.iterations))
+                         int(out.unknowns), int(out.rows), int(out.iterations), int(out.warm))
 
     def mpc_legs_step(self, q, qd, body_R, body_p, body_v, body_omega, f_world, stance, swing_start, swing_end,
                       swing_phase, swing_time: float, swing_height: float, kp: float, kd: float, gravity: float = 9.81,
