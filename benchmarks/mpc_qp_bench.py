@@ -162,6 +162,7 @@ class HexgenMpc:
     def __init__(self, gen: Path, sc, srb, warm: bool = False):
         self.name = f"hexgen hx_mpc (generated C), {'warm' if warm else 'cold'}"
         self.sc, self.srb, self.setup_times, self.warm, self.prev, self.warm_used = sc, srb, [], warm, None, []
+        self.repairs = []   # warm: repairs of each plan whose guess was kept (-1: cold solve)
         runtime = ROOT / "c_runtime"
         so = BUILD / "libmpc_harness.so"
         if not so.exists() or not warm:
@@ -203,6 +204,7 @@ class HexgenMpc:
                                            f.ctypes.data_as(d), ctypes.byref(it))
         self.prev = inputs
         self.warm_used.append(used.value)
+        self.repairs.append(it.value if used.value else -1)
         self.setup_times.append(setup.value * 1e-9)
         U = np.concatenate([f.reshape(-1, 4, 3)[k, i] for k, i in qp.blocks]) if qp.blocks else np.zeros(0)
         return (U if status == 0 else None), solve.value * 1e-9
@@ -415,9 +417,15 @@ def main(argv=None) -> int:
         print(f"{'  its setup (apart)':<36} {span(med):>20}")
         print(f"{'  setup + solve':<36} {span(total):>20} {span(total_p99):>16} {span(gait_total):>16} "
               f"{span(gait_total_p99):>16}" + (f"   guess kept in {100 * used:.0f} % of plans" if c.warm else ""))
+        if c.warm:
+            kept = np.array([r for r in c.repairs if r >= 0])
+            print(f"{'  repairs of a kept guess':<36} 0: {np.mean(kept == 0):.0%}, 1: {np.mean(kept == 1):.0%}, "
+                  f"2+: {np.mean(kept >= 2):.0%}")
         records.append({"solver": c.name.replace("hx_mpc", "hx_mpc_setup"), "median_us": med,
                         "total_median_us": total, "total_p99_us": total_p99, "gait_total_median_us": gait_total,
                         "gait_total_p99_us": gait_total_p99, "warm_guess_kept": used, "qps": len(qps),
+                        "warm_repairs_histogram": ([int(np.sum(np.array(c.repairs) == k)) for k in range(-1, 7)]
+                                                   if c.warm else None),
                         "source": source, "date": time.strftime("%Y-%m-%d")})
     merge("mpc_qp" if args.synthetic else "mpc_qp_recorded", records)
     return 0

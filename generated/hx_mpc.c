@@ -263,21 +263,36 @@ int hx_mpc_setup(const hx_mpc_model *model, const hx_mpc_input *in, hx_mpc_works
       const hx_real *row = Bk + r * n;
       const hx_real e = w * (ws->x_free[k * NS + r] - in->x_ref[k * NS + r]);
       if (w == 0) continue;
-      rows[used++] = r;
       for (i = 0; i < cols; ++i) ws->g[i] += e * row[i];
+      if ((r >= 3 && r <= 5) || (r >= 9 && r <= 11)) {
+        /* a position or velocity row: a force moves the CoM along its own axis only (foot_input: m^-1 I), so
+         * the row is non-zero only in the columns of that axis, and so is its term of H (a ninth of it) */
+        const int a = r % 3;
+        for (i = a; i < cols; i += 3) {
+          const hx_real wi = w * row[i];
+          hx_real *Hi = ws->H + i * n;
+          for (j = a; j <= i; j += 3) Hi[j] += wi * row[j];
+        }
+      } else {
+        rows[used++] = r;
+      }
     }
-    /* the weighted rows four at a time: each pass over H's triangle adds four rank-one terms, so H is loaded
-     * and stored a quarter as often (the update is bound by memory, not arithmetic) */
-    for (r = 0; r < used; r += 4) {
-      const int left = used - r;
-      const hx_real *r0 = Bk + rows[r] * n, *r1 = left > 1 ? Bk + rows[r + 1] * n : r0;
-      const hx_real *r2 = left > 2 ? Bk + rows[r + 2] * n : r0, *r3 = left > 3 ? Bk + rows[r + 3] * n : r0;
-      const hx_real w0 = in->weights[rows[r]], w1 = left > 1 ? in->weights[rows[r + 1]] : 0;
-      const hx_real w2 = left > 2 ? in->weights[rows[r + 2]] : 0, w3 = left > 3 ? in->weights[rows[r + 3]] : 0;
+    /* the other weighted rows (attitude and angular velocity: dense), up to six per pass over H's triangle
+     * (the update is memory-bound: one load and store of H per six products); missing ones weigh 0 */
+    for (r = 0; r < used; r += 6) {
+      const hx_real *q[6];
+      hx_real wq[6];
+      int s;
+      for (s = 0; s < 6; ++s) {
+        q[s] = Bk + rows[r + s < used ? r + s : r] * n;
+        wq[s] = r + s < used ? in->weights[rows[r + s]] : 0;
+      }
       for (i = 0; i < cols; ++i) {
-        const hx_real a0 = w0 * r0[i], a1 = w1 * r1[i], a2 = w2 * r2[i], a3 = w3 * r3[i];
+        const hx_real a0 = wq[0] * q[0][i], a1 = wq[1] * q[1][i], a2 = wq[2] * q[2][i];
+        const hx_real a3 = wq[3] * q[3][i], a4 = wq[4] * q[4][i], a5 = wq[5] * q[5][i];
+        const hx_real *q0 = q[0], *q1 = q[1], *q2 = q[2], *q3 = q[3], *q4 = q[4], *q5 = q[5];
         hx_real *Hi = ws->H + i * n;
-        for (j = 0; j <= i; ++j) Hi[j] += a0 * r0[j] + a1 * r1[j] + a2 * r2[j] + a3 * r3[j];
+        for (j = 0; j <= i; ++j) Hi[j] += a0 * q0[j] + a1 * q1[j] + a2 * q2[j] + a3 * q3[j] + a4 * q4[j] + a5 * q5[j];
       }
     }
   }

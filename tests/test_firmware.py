@@ -69,8 +69,12 @@ def test_the_mpc_iteration_runs_on_the_cortex_m_targets(fw):
         assert t["stack_static"]["mpc"]["bytes"] <= STACK_LIMIT and t["stack_measured"]["mpc"] <= STACK_LIMIT
     assert result["targets"]["cortex-m7"]["functions"]["mpc"]["max_host_diff"] == 0
     assert result["targets"]["cortex-m4f"]["functions"]["mpc"]["max_host_diff"] == 0
-    row = next(r for r in result["figures"] if r["figure"].startswith("Cortex-M7 one MPC iteration"))
-    assert row["value"] == result["targets"]["cortex-m7"]["instructions_per_call"]["mpc"]
+    for fn, how in (("mpc", "cold"), ("mpc_warm", "warm-started")):
+        row = next(r for r in result["figures"] if r["figure"].startswith(f"Cortex-M7 one {how} MPC iteration"))
+        assert row["value"] == result["targets"]["cortex-m7"]["instructions_per_call"][fn]
+    for name in ("cortex-m4f", "cortex-m7"):   # the warm start ran from the previous vector's guess, bit for bit
+        warm = result["targets"][name]["functions"]["mpc_warm"]
+        assert warm["vectors"] == 1 and warm["passed"] and warm["max_host_diff"] == 0, warm
 
 
 def test_cortex_m7_matches_the_host_double_build(fw):

@@ -109,7 +109,8 @@ static int fw_run(const hx_vector *v, hx_real *out) {
       for (k = 0; k < L; ++k) out[N + k] = control_out.f[k];
       return status;
     }
-    case 15: {   /* one MPC iteration: hx_mpc_setup + hx_mpc_solve on the stand model (hexgen.check.vectors._mpc) */
+    case 15:     /* one MPC iteration: hx_mpc_setup + hx_mpc_solve on the stand model (hexgen.check.vectors._mpc) */
+    case 16: {   /* the same warm-started from the active set the last MPC vector left in the workspace */
       hx_mpc_input in;
       unsigned char stance[HX_MPC_MAX_STEPS * HX_NUM_LEGS];
       const int S = (int)x[0];
@@ -133,7 +134,7 @@ static int fw_run(const hx_vector *v, hx_real *out) {
       in.feet = p;
       p += S * HX_NUM_LEGS * 3;
       in.torque_jacobians = in.tau_offset = in.tau_max = NULL;
-      in.warm_start = 0;
+      in.warm_start = v->function == 16;
       if (x[7] != 0) {
         in.torque_jacobians = p;
         in.tau_offset = p + HX_NUM_LEGS * 3 * HX_LEG_DOF;

@@ -27,11 +27,11 @@ from .reference import LegReference, RobotReference
 # function ids shared with fw_vectors.c
 FUNCTIONS = ("fk", "jacobian", "jdot_qd", "mass_matrix", "kinetic_energy", "bias", "inverse_dynamics",
              "forward_dynamics", "ik", "leg_model", "robot_inverse_dynamics", "fdp", "control_step",
-             "forward_dynamics_loaded", "leg_kinematics", "mpc")
+             "forward_dynamics_loaded", "leg_kinematics", "mpc", "mpc_warm")
 
 # tolerances per precision: relative for the model (issue 5: 1e-4 in float), absolute for forces/torques
 TOLERANCE = {
-    "double": {"model": 1e-9, "loaded": 1e-9, "fdp": 1e-6, "control_step": 1e-6, "mpc": 1e-8},
+    "double": {"model": 1e-9, "loaded": 1e-9, "fdp": 1e-6, "control_step": 1e-6, "mpc": 1e-8},   # mpc_warm too
     # forward dynamics under a foot load with torques that nearly balance it (tau ~ J^T f, a supporting
     # leg): qdd = M^-1 (tau + J^T f - H) cancels ~300x, which float cannot avoid: its own, looser budget
     # the horizon QP's forces, relative to the largest: float is good to about cond(H) * eps_float, and the
@@ -204,7 +204,9 @@ def _mpc(robot, lib, rng, stand, r32, add, cases: int = 3):
     (check.mpc_reference) solved by quadprog. The model constants are the library's hx_mpc_stand_model (an
     input of the QP here; their derivation is checked against Pinocchio's CRBA in the suite). Inputs:
     steps, dt, force_weight, mu, sides, f_min, f_max, torque rows (0/1), x0 (13), weights (13), x_ref (steps x 13),
-    stance (steps x L), feet (steps x L x 3) [, J_w (L x 3 x dof), tau_offset, tau_max]; output: every step's forces."""
+    stance (steps x L), feet (steps x L x 3) [, J_w (L x 3 x dof), tau_offset, tau_max]; output: every step's forces.
+    After the first, an "mpc_warm" vector: the next plan, warm-started (hx_mpc_solve) from the active set the
+    first left in the workspace (the target runs the vectors in this order; the host outputs come the same way)."""
     import qpsolvers
     from ..description.dynamic_scenario import WEIGHTS
     from .mpc_reference import Command, horizon_qp, reference_trajectory, with_torque_rows
@@ -253,3 +255,14 @@ def _mpc(robot, lib, rng, stand, r32, add, cases: int = 3):
         add("mpc", -1, np.r_[N, dt, force_weight, mu, sides, f_min, f_max, float(torque), x0, weights, x_ref.reshape(-1),
                              stance.reshape(-1), feet.reshape(-1), extra],
             qp.forces(U, L).reshape(-1), got.horizon.reshape(-1), kind="mpc")
+        if case == 0:   # the next plan (the state and feet drifted), warm-started from this one's active set
+            x0_next = r32(x0 + np.r_[rng.normal(0, 0.003, 12), 0.0])
+            feet_next = r32(feet + rng.normal(0, 0.002, feet.shape))
+            nxt = horizon_qp(model, x0_next, x_ref, stance, feet_next, dt, weights, force_weight, mu, f_min, f_max, sides)
+            U_next = qpsolvers.solve_qp(nxt.H, nxt.g, -nxt.C, -nxt.d, solver="quadprog")
+            warm = lib.mpc_plan((mass, com, inertia), x0_next, x_ref, stance, feet_next, dt, weights, force_weight, mu,
+                                f_min, f_max, sides, warm_start=True)
+            if U_next is not None and warm.status == 0:
+                add("mpc_warm", -1, np.r_[N, dt, force_weight, mu, sides, f_min, f_max, 0.0, x0_next, weights,
+                                          x_ref.reshape(-1), stance.reshape(-1), feet_next.reshape(-1)],
+                    nxt.forces(U_next, L).reshape(-1), warm.horizon.reshape(-1), kind="mpc")

@@ -232,10 +232,11 @@ def figures(result: dict) -> list[dict]:
                                    f"{t['ram_kib']} KiB less the largest stack)",
                          "value": t["footprint"]["all"]["ram"], "limit": ram - max(t["stack_measured"].values(), default=0)})
     m7 = result["targets"].get("cortex-m7")
-    if m7 and "mpc" in m7["instructions_per_call"]:
-        rows.append({"figure": "Cortex-M7 one MPC iteration (hx_mpc_setup + hx_mpc_solve, 10-step horizon), instructions",
-                     "value": m7["instructions_per_call"]["mpc"], "limit": MPC_INSTRUCTION_LIMIT,
-                     "target": True})   # a speed target, reported (met or not), not a property the tests assert
+    for fn, how in (("mpc", "cold"), ("mpc_warm", "warm-started")):   # speed targets: reported, met or not,
+        if m7 and fn in m7["instructions_per_call"]:                      # not properties the tests assert
+            rows.append({"figure": f"Cortex-M7 one {how} MPC iteration (hx_mpc_setup + hx_mpc_solve, 10-step "
+                                   "horizon), instructions",
+                         "value": m7["instructions_per_call"][fn], "limit": MPC_INSTRUCTION_LIMIT, "target": True})
     if m7:
         diff = {k: v["max_host_diff"] for k, v in m7["functions"].items()}
         rows.append({"figure": "Cortex-M7 double: largest difference from the host double build (relative)",

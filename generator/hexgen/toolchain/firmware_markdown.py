@@ -35,7 +35,9 @@ How each figure is obtained:
   instruction) through SysTick, calibrated against a loop of 2 000 000 instructions; averaged over 20
   calls of the first vector. Instructions, not cycles: a real Cortex-M4F at 168 MHz takes roughly as
   many cycles plus flash wait states. The MPC's count is one iteration (hx_mpc_setup + hx_mpc_solve) of
-  its first vector. On the host (x86-64): valgrind's callgrind. aarch64: qemu-aarch64
+  its first vector, cold (`mpc`) and warm-started (`mpc_warm`: the next plan, its state and feet drifted;
+  the first call starts from the previous plan's active set, the 19 after it from its own, as a controller
+  re-planning a steady gait does). On the host (x86-64): valgrind's callgrind. aarch64: qemu-aarch64
   single-stepping with an execution log (one line per instruction; not for the MPC, whose millions of
   instructions would log ~0.3 GB per call).
 - **Heap / soft float**: `nm` of the linked control-step image has no malloc/calloc/realloc/free/sbrk;
@@ -92,7 +94,7 @@ def markdown(result: dict, config: str = "configs/hexapod_paper.toml", report: s
         out.append(f"## {n} ({t['precision']}; `{t['cc']} {t['flags']}`)\n")
         out.append("| entry point | flash (B) | RAM (B) | stack measured (B) | stack static (B) | instructions/call |")
         out.append("|---|---:|---:|---:|---:|---:|")
-        for f in ENTRY_POINTS:
+        for f in ENTRY_POINTS + ("mpc_warm",):   # mpc_warm: the mpc entry points again, warm-started
             fp = t["footprint"].get(f, {})
             st = t["stack_static"].get(f, {})
             out.append(f"| {f} | {fp.get('flash', '-')} | {fp.get('ram', '-')} | {t['stack_measured'].get(f, '-')} | "
