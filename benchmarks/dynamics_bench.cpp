@@ -23,11 +23,13 @@
 #include <vector>
 
 #include <mujoco/mujoco.h>
+#include <pinocchio/algorithm/aba-derivatives.hpp>
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/frames.hpp>
 #include <pinocchio/algorithm/jacobian.hpp>
 #include <pinocchio/algorithm/kinematics.hpp>
+#include <pinocchio/algorithm/rnea-derivatives.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/multibody.hpp>
 
@@ -245,6 +247,40 @@ int main(int argc, char **argv) {
   out.push_back(run("pinocchio", "leg_forward_dynamics", nleg,
                     [&](int i) { pinocchio::aba(pleg, dleg, vec(legs[i].q, kDof), vec(legs[i].qd, kDof), vec(legs[i].tau, kDof)); g_sink[0] += dleg.ddq[0]; },
                     [&](int i) { pinocchio::aba(pleg, dleg, vec(legs[i].q, kDof), vec(legs[i].qd, kDof), vec(legs[i].tau, kDof)); return maxdiff(dleg.ddq.data(), legs[i].fd, kDof); }));
+  // the derivatives (issue 27): hexgen's generated kernels and Pinocchio's analytical ones, unloaded foot,
+  // each checked against the other (they share no code) before timing
+  static double d1[kDof * kDof], d2[kDof * kDof], d3[kDof * kDof];
+  pinocchio::Data dchk(pleg);
+  auto vs_pin_rnea = [&](int i) {
+    pinocchio::computeRNEADerivatives(pleg, dchk, vec(legs[i].q, kDof), vec(legs[i].qd, kDof), vec(legs[i].qdd, kDof));
+    double m = 0;
+    for (int r = 0; r < kDof; ++r)
+      for (int c = 0; c < kDof; ++c)
+        m = std::max({m, std::fabs(d1[r * kDof + c] - dchk.dtau_dq(r, c)), std::fabs(d2[r * kDof + c] - dchk.dtau_dv(r, c))});
+    return m;
+  };
+  auto vs_pin_aba = [&](int i) {
+    pinocchio::computeABADerivatives(pleg, dchk, vec(legs[i].q, kDof), vec(legs[i].qd, kDof), vec(legs[i].tau, kDof));
+    dchk.Minv.triangularView<Eigen::StrictlyLower>() = dchk.Minv.transpose().triangularView<Eigen::StrictlyLower>();
+    double m = 0;
+    for (int r = 0; r < kDof; ++r)
+      for (int c = 0; c < kDof; ++c)
+        m = std::max({m, std::fabs(d1[r * kDof + c] - dchk.ddq_dq(r, c)), std::fabs(d2[r * kDof + c] - dchk.ddq_dv(r, c)),
+                      std::fabs(d3[r * kDof + c] - dchk.Minv(r, c))});
+    return m;
+  };
+  out.push_back(run("hexgen", "leg_inverse_dynamics_derivatives", nleg,
+                    [&](int i) { hx_leg_inverse_dynamics_derivatives(0, legs[i].q, legs[i].qd, legs[i].qdd, g, zero3, d1, d2, d3); g_sink[0] += d1[0]; },
+                    [&](int i) { hx_leg_inverse_dynamics_derivatives(0, legs[i].q, legs[i].qd, legs[i].qdd, g, zero3, d1, d2, d3); return vs_pin_rnea(i); }));
+  out.push_back(run("pinocchio", "leg_inverse_dynamics_derivatives", nleg,
+                    [&](int i) { pinocchio::computeRNEADerivatives(pleg, dleg, vec(legs[i].q, kDof), vec(legs[i].qd, kDof), vec(legs[i].qdd, kDof)); g_sink[0] += dleg.dtau_dq(0, 0); },
+                    [&](int i) { hx_leg_inverse_dynamics_derivatives(0, legs[i].q, legs[i].qd, legs[i].qdd, g, zero3, d1, d2, d3); return vs_pin_rnea(i); }));
+  out.push_back(run("hexgen", "leg_forward_dynamics_derivatives", nleg,
+                    [&](int i) { hx_leg_forward_dynamics_derivatives(0, legs[i].q, legs[i].qd, legs[i].tau, g, zero3, d1, d2, d3); g_sink[0] += d1[0]; },
+                    [&](int i) { hx_leg_forward_dynamics_derivatives(0, legs[i].q, legs[i].qd, legs[i].tau, g, zero3, d1, d2, d3); return vs_pin_aba(i); }));
+  out.push_back(run("pinocchio", "leg_forward_dynamics_derivatives", nleg,
+                    [&](int i) { pinocchio::computeABADerivatives(pleg, dleg, vec(legs[i].q, kDof), vec(legs[i].qd, kDof), vec(legs[i].tau, kDof)); g_sink[0] += dleg.ddq_dq(0, 0); },
+                    [&](int i) { hx_leg_forward_dynamics_derivatives(0, legs[i].q, legs[i].qd, legs[i].tau, g, zero3, d1, d2, d3); return vs_pin_aba(i); }));
   Vec q(prob.nq), v(prob.nv), a(prob.nv);
   auto fill = [&](const RobotState &s) {
     q.setZero();

@@ -87,6 +87,16 @@ static int hx_kernel_ik(int model, const hx_real **arg, hx_real **res) {
   return hxk_paper_leg_ik(arg, res);
 }
 
+static int hx_kernel_inverse_dynamics_derivatives(int model, const hx_real **arg, hx_real **res) {
+  (void)model;
+  return hxk_paper_leg_inverse_dynamics_derivatives(arg, res);
+}
+
+static int hx_kernel_forward_dynamics_derivatives(int model, const hx_real **arg, hx_real **res) {
+  (void)model;
+  return hxk_paper_leg_forward_dynamics_derivatives(arg, res);
+}
+
 static const hx_mount_t hx_mounts[HX_NUM_LEGS] = {
   /* 0: front_left (paper_leg), mount gamma = 22.6199 deg, b = 0 m, alpha = 0 deg, d = 0.325 m */
   { { 0.923076923076923, -0.38461538461538464, 0.0, 0.38461538461538464, 0.923076923076923, 0.0, 0.0, 0.0, 1.0 }, { 0.3, 0.125, 0.0 }, 0 },
@@ -567,6 +577,78 @@ int hx_leg_forward_dynamics(int leg, const hx_real q[HX_LEG_DOF], const hx_real 
     }
   }
   return hx_leave(qdd, HX_LEG_DOF);
+}
+
+/* The partial derivatives of a leg's inverse or forward dynamics (hexgen.h): kernel `forward` = 0 or 1, third
+ * input qdd or tau. Every output is zeroed on any status but HX_OK. */
+static int hx_leg_derivatives(int forward, int leg, const hx_real *q, const hx_real *qd, const hx_real *third,
+                              const hx_real *g, const hx_real *f, hx_real *d_dq, hx_real *d_dqd, hx_real *d_last) {
+  const int n2 = HX_LEG_DOF * HX_LEG_DOF, n_last = forward ? HX_LEG_DOF * HX_LEG_DOF : 3 * HX_LEG_DOF;
+  const hx_real *in[5];
+  hx_real gm[3], fm[3], last[HX_LEG_DOF * (HX_LEG_DOF > 3 ? HX_LEG_DOF : 3)];
+  hx_real cs[2 * HX_LEG_DOF];
+  hx_real *res[3];
+  int status, i, j;
+  if (d_dq == NULL || d_dqd == NULL || d_last == NULL) {
+    if (d_dq != NULL) hx_rt_zero(d_dq, n2);
+    if (d_dqd != NULL) hx_rt_zero(d_dqd, n2);
+    if (d_last != NULL) hx_rt_zero(d_last, n_last);
+    return HX_ERR_NULL;
+  }
+  status = hx_entry_status(leg, q == NULL || qd == NULL || third == NULL || g == NULL || f == NULL);
+  if (status == HX_OK && !(hx_rt_all_finite(q, HX_LEG_DOF) & hx_rt_all_finite(qd, HX_LEG_DOF) &
+                           hx_rt_all_finite(third, HX_LEG_DOF) & hx_rt_all_finite(g, 3) & hx_rt_all_finite(f, 3))) {
+    status = HX_ERR_NONFINITE_INPUT;
+  }
+  if (status == HX_OK) {
+    hx_rt_sincos(q, HX_LEG_DOF, cs);
+    hx_to_mount(&hx_mounts[leg], g, gm, 0);
+    hx_to_mount(&hx_mounts[leg], f, fm, 0);
+    in[0] = cs;
+    in[1] = qd;
+    in[2] = third;
+    in[3] = gm;
+    in[4] = fm;
+    res[0] = d_dq;
+    res[1] = d_dqd;
+    res[2] = forward ? d_last : last;
+    if (forward) {
+      (void)hx_kernel_forward_dynamics_derivatives(hx_mounts[leg].model, in, res);
+    } else {
+      (void)hx_kernel_inverse_dynamics_derivatives(hx_mounts[leg].model, in, res);
+      /* f_mount = R^T f_body, so dtau/df_body = (dtau/df_mount) R^T */
+      for (i = 0; i < HX_LEG_DOF; ++i) {
+        for (j = 0; j < 3; ++j) {
+          const hx_real *Rj = hx_mounts[leg].R + 3 * j;
+          d_last[3 * i + j] = last[3 * i] * Rj[0] + last[3 * i + 1] * Rj[1] + last[3 * i + 2] * Rj[2];
+        }
+      }
+    }
+    if (!(hx_rt_all_finite(d_dq, n2) & hx_rt_all_finite(d_dqd, n2) & hx_rt_all_finite(d_last, n_last))) {
+      status = HX_ERR_NONFINITE_OUTPUT;
+    }
+  }
+  if (status != HX_OK) {
+    hx_rt_zero(d_dq, n2);
+    hx_rt_zero(d_dqd, n2);
+    hx_rt_zero(d_last, n_last);
+  }
+  return status;
+}
+
+int hx_leg_inverse_dynamics_derivatives(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_LEG_DOF],
+                                        const hx_real qdd[HX_LEG_DOF], const hx_real g[3], const hx_real f[3],
+                                        hx_real dtau_dq[HX_LEG_DOF * HX_LEG_DOF],
+                                        hx_real dtau_dqd[HX_LEG_DOF * HX_LEG_DOF], hx_real dtau_df[HX_LEG_DOF * 3]) {
+  return hx_leg_derivatives(0, leg, q, qd, qdd, g, f, dtau_dq, dtau_dqd, dtau_df);
+}
+
+int hx_leg_forward_dynamics_derivatives(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_LEG_DOF],
+                                        const hx_real tau[HX_LEG_DOF], const hx_real g[3], const hx_real f[3],
+                                        hx_real dqdd_dq[HX_LEG_DOF * HX_LEG_DOF],
+                                        hx_real dqdd_dqd[HX_LEG_DOF * HX_LEG_DOF],
+                                        hx_real dqdd_dtau[HX_LEG_DOF * HX_LEG_DOF]) {
+  return hx_leg_derivatives(1, leg, q, qd, tau, g, f, dqdd_dq, dqdd_dqd, dqdd_dtau);
 }
 
 /* Reach margins of hx_leg_ik down to -HX_IK_BOUNDARY count as on the boundary (rounding). */

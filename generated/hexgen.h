@@ -149,6 +149,32 @@ int hx_leg_forward_dynamics(int leg, const hx_real q[HX_LEG_DOF], const hx_real 
                             const hx_real tau[HX_LEG_DOF], const hx_real g[3], const hx_real f[3],
                             hx_real qdd[HX_LEG_DOF]);
 
+/*
+ * Partial derivatives of hx_leg_inverse_dynamics' tau = M(q) qdd + H(q, qd) - J(q)^T f, the leg on the fixed
+ * body (CasADi's algorithmic differentiation of the same graph, issue 27): row-major, entry (i, j) =
+ * d tau_i / d x_j.
+ *   dtau_dq[n * n]   (N*m/rad)       dtau_dqd[n * n]  (N*m*s/rad)
+ *   dtau_df[n * 3]   (N*m/N = m) with respect to f in the BODY frame, = -J^T (J body frame, hx_leg_jacobian)
+ * d tau / d qdd is M (hx_leg_mass_matrix). Inputs as hx_leg_inverse_dynamics. Returns HX_OK, HX_ERR_NULL,
+ * HX_ERR_LEG_INDEX, HX_ERR_NONFINITE_INPUT or HX_ERR_NONFINITE_OUTPUT; every output zeroed unless HX_OK.
+ */
+int hx_leg_inverse_dynamics_derivatives(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_LEG_DOF],
+                                        const hx_real qdd[HX_LEG_DOF], const hx_real g[3], const hx_real f[3],
+                                        hx_real dtau_dq[HX_LEG_DOF * HX_LEG_DOF],
+                                        hx_real dtau_dqd[HX_LEG_DOF * HX_LEG_DOF], hx_real dtau_df[HX_LEG_DOF * 3]);
+
+/*
+ * Partial derivatives of hx_leg_forward_dynamics' qdd = M^-1 (tau + J^T f - H), row-major, entry (i, j) =
+ * d qdd_i / d x_j: dqdd_dq[n * n] (1/s^2), dqdd_dqd[n * n] (1/s), dqdd_dtau[n * n] (= M^-1, 1/(kg*m^2)).
+ * Inputs as hx_leg_forward_dynamics. Returns as hx_leg_inverse_dynamics_derivatives (a singular M shows as
+ * HX_ERR_NONFINITE_OUTPUT).
+ */
+int hx_leg_forward_dynamics_derivatives(int leg, const hx_real q[HX_LEG_DOF], const hx_real qd[HX_LEG_DOF],
+                                        const hx_real tau[HX_LEG_DOF], const hx_real g[3], const hx_real f[3],
+                                        hx_real dqdd_dq[HX_LEG_DOF * HX_LEG_DOF],
+                                        hx_real dqdd_dqd[HX_LEG_DOF * HX_LEG_DOF],
+                                        hx_real dqdd_dtau[HX_LEG_DOF * HX_LEG_DOF]);
+
 /* The contact point's kinematics of one leg, in the body frame (see hx_leg_kinematics). */
 typedef struct {
   hx_real p[3];                          /* contact point (m) */

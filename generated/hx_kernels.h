@@ -40,6 +40,8 @@ int hxk_paper_leg_kinematics(const hx_real **arg, hx_real **res);  /* 101 ops */
 int hxk_paper_leg_model(const hx_real **arg, hx_real **res);  /* 180 ops */
 int hxk_paper_leg_ik(const hx_real **arg, hx_real **res);  /* 42 ops */
 int hxk_paper_leg_regressor(const hx_real **arg, hx_real **res);  /* 180 ops */
+int hxk_paper_leg_inverse_dynamics_derivatives(const hx_real **arg, hx_real **res);  /* 583 ops */
+int hxk_paper_leg_forward_dynamics_derivatives(const hx_real **arg, hx_real **res);  /* 680 ops */
 /* 6 legs at once: entry i of port k for leg l at in<k>[i * 6 + l] / out<k>[...] */
 void hxk_paper_leg_kinematics_lanes(const hx_real *HX_RESTRICT in0, const hx_real *HX_RESTRICT in1, hx_real *HX_RESTRICT out0, hx_real *HX_RESTRICT out1, hx_real *HX_RESTRICT out2);  /* 101 ops per leg */
 /* 6 legs at once: entry i of port k for leg l at in<k>[i * 6 + l] / out<k>[...] */

@@ -46,7 +46,7 @@ def test_cortex_m4f_figures(fw):
     assert m4["stack_static"]["control_step"]["bytes"] <= STACK_LIMIT
     assert m4["heap_symbols"] == [] and m4["heap_symbols_test_image"] == []
     assert m4["soft_double_calls_test_image"] == []
-    model = [v["max_error"] for k, v in m4["functions"].items() if k not in ("fdp", "control_step", "forward_dynamics_loaded", "mpc")]
+    model = [v["max_error"] for k, v in m4["functions"].items() if k not in ("fdp", "control_step", "forward_dynamics_loaded") and not k.startswith("mpc")]
     assert max(model) <= 1e-4
     assert m4["functions"]["fdp"]["max_error"] <= 1e-3
     assert 1000 < m4["instructions_per_call"]["control_step"] < 1_000_000

@@ -15,6 +15,7 @@ from .bounds import free_input_exponent
 from .c_printer import is_polynomial, kernel_body, lanes_body, op_count
 from .casadi_bridge import to_casadi
 from .centroidal import centroidal_model
+from .derivatives import DerivativeFunction, leg_derivative_functions
 from .render import KernelSpec, PortSpec, check_identifiers, render_files, template_context
 
 
@@ -26,7 +27,7 @@ class GenerationResult:
     seconds_emit: float
 
 
-def _overflow_bounds(f, fn: SymbolicFunction, real: str) -> tuple[bool, int | None]:
+def _overflow_bounds(f, names: list[str], real: str) -> tuple[bool, int | None]:
     """(bounded, input_limit) of a kernel, for its wrapper's output check.
 
     bounded: its only input is the joints' (cos, sin), every entry of which the wrapper computes within
@@ -36,19 +37,19 @@ def _overflow_bounds(f, fn: SymbolicFunction, real: str) -> tuple[bool, int | No
     """
     if not is_polynomial(f):
         return False, None
-    unit = {k for k, p in enumerate(fn.inputs) if p.name == "cs"}
-    if unit and len(unit) == len(fn.inputs):
+    unit = {k for k, name in enumerate(names) if name == "cs"}
+    if unit and len(unit) == len(names):
         return True, None
     return False, free_input_exponent(f, unit, real)
 
 
-def _joints_read(f, fn: SymbolicFunction) -> tuple[int, ...]:
+def _joints_read(f, names: list[str]) -> tuple[int, ...]:
     """Joints whose (cos, sin) entries of the "cs" input some output depends on, from the structural
     sparsity of CasADi's Jacobian (e.g. the mass matrix does not depend on the first joint); () for a
     kernel without that input."""
-    if not fn.inputs or fn.inputs[0].name != "cs":
+    if not names or names[0] != "cs":
         return ()
-    n = len(fn.inputs[0].entries) // 2
+    n = f.size1_in(0) // 2
     read = set()
     for k in range(f.n_out()):
         sp = f.jac_sparsity(k, 0)
@@ -62,8 +63,15 @@ def _spec(fn: SymbolicFunction, c_name: str, model: str | None, real: str) -> Ke
     return KernelSpec(c_name, fn.name, fn.doc, model,
                       tuple(PortSpec(p.name, len(p.entries), p.doc) for p in fn.inputs),
                       tuple(PortSpec(p.name, len(p.entries), p.doc) for p in fn.outputs),
-                      op_count(f), kernel_body(f, real), *_overflow_bounds(f, fn, real),
-                      joints_read=_joints_read(f, fn))
+                      op_count(f), kernel_body(f, real), *_overflow_bounds(f, [p.name for p in fn.inputs], real),
+                      joints_read=_joints_read(f, [p.name for p in fn.inputs]))
+
+
+def _derivative_spec(d: DerivativeFunction, c_name: str, model: str, real: str) -> KernelSpec:
+    f, names = d.function, [name for name, _, _ in d.inputs]
+    return KernelSpec(c_name, d.kind, d.doc, model, tuple(PortSpec(*p) for p in d.inputs),
+                      tuple(PortSpec(*p) for p in d.outputs), op_count(f), kernel_body(f, real),
+                      *_overflow_bounds(f, names, real), joints_read=_joints_read(f, names))
 
 
 def _lanes_spec(one: KernelSpec, lanes: int) -> KernelSpec:
@@ -98,6 +106,8 @@ def generate(robot: Robot, progress: Callable[[str], None] = lambda msg: None, p
         t1 = time.perf_counter()
         progress(f"emitting {len(fns)} kernels of '{model.name}'")
         specs = [_spec(fn, f"hxk_{model.name}_{fn.name}", model.name, precision) for fn in fns]
+        specs += [_derivative_spec(d, f"hxk_{model.name}_{d.kind}", model.name, precision)
+                  for d in leg_derivative_functions({fn.name: fn for fn in fns}, f"hxk_{model.name}", model.dof)]
         kernels.extend(specs)
         if len(robot.leg_models) == 1 and robot.num_legs > 1:
             # every leg has this model: the fused kinematics and the inverse dynamics of all legs at once,

@@ -21,7 +21,8 @@ from .c_printer import OpCount, c_literal
 from .regressor_context import regressor_context
 
 KERNEL_ORDER = ("fk", "jacobian", "jdot_qd", "mass_matrix", "kinetic_energy", "bias", "inverse_dynamics",
-                "inverse_dynamics_free", "forward_dynamics", "kinematics", "model", "ik")
+                "inverse_dynamics_free", "forward_dynamics", "kinematics", "model", "ik",
+                "inverse_dynamics_derivatives", "forward_dynamics_derivatives")
 # kinds whose kernels one public wrapper calls (its entry and exit checks must hold for all of them)
 WRAPPER_KINDS = {"inverse_dynamics": ("inverse_dynamics", "inverse_dynamics_free", "inverse_dynamics_lanes"),
                  "kinematics": ("kinematics", "kinematics_lanes"),

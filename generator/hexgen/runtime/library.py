@@ -127,6 +127,9 @@ class HexgenLibrary(RegressorCalls, WarmStartCalls, MpcCalls):
             "hx_leg_model": (True, (n, n, 3), (self._model_size,)),
             "hx_robot_model": (False, (n * L, n * L, 3), (self._model_size * L,)),
         }
+        if hasattr(self._lib, "hx_leg_inverse_dynamics_derivatives"):   # generated since 2026-12-18 (issue 27)
+            self._signatures["hx_leg_inverse_dynamics_derivatives"] = (True, (n, n, n, 3, 3), (n * n, n * n, 3 * n))
+            self._signatures["hx_leg_forward_dynamics_derivatives"] = (True, (n, n, n, 3, 3), (n * n, n * n, n * n))
         if hasattr(self._lib, "hx_legs_inverse_dynamics"):   # absent from folders generated before 2026-12-15
             self._signatures["hx_legs_inverse_dynamics"] = (False, (n * L, n * L, n * L, 3, 3 * L), (n * L,))
         self._register_regressors(info)

@@ -212,7 +212,7 @@ def figures(result: dict) -> list[dict]:
         fp = m4["footprint"]["control_step"]
         stack = max(m4["stack_measured"].get("control_step", 0), m4["stack_static"].get("control_step", {}).get("bytes", 0))
         model = max(v["max_error"] for k, v in m4["functions"].items()
-                    if k not in ("fdp", "control_step", "forward_dynamics_loaded", "mpc"))
+                    if k not in ("fdp", "control_step", "forward_dynamics_loaded") and not k.startswith("mpc"))
         rows += [
             {"figure": "Cortex-M4F control step flash (bytes)", "value": fp["flash"], "limit": FLASH_LIMIT},
             {"figure": "Cortex-M4F control step stack (bytes, max of measured and static)", "value": stack,
