@@ -15,7 +15,8 @@ import sys
 from run_ranges import main, span
 
 FUNCTIONS = ("leg_inverse_dynamics", "leg_mass_matrix", "leg_forward_dynamics", "robot_inverse_dynamics",
-             "leg_inverse_dynamics_loaded", "legs_inverse_dynamics", "robot_kinematics_fused", "robot_model_fused")
+             "leg_inverse_dynamics_loaded", "legs_inverse_dynamics", "robot_kinematics_fused", "robot_model_fused",
+             "leg_inverse_dynamics_derivatives", "leg_forward_dynamics_derivatives")
 CONTENDERS = ("pinocchio_cg", "pinocchio_cg_local", "pinocchio_cg_sincos", "pinocchio_cg_local_sincos",
               "pinocchio_casadi", "pinocchio_casadi_local", "pinocchio", "hexgen_leg_by_leg")
 

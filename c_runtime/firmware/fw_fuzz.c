@@ -48,7 +48,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   int which, leg, k;
   size_t count;
   if (size < 2) return 0;
-  which = data[0] % 23;
+  which = data[0] % 25;
   leg = (int)(int8_t)data[1];
   memset(x, 0, sizeof x);
   count = (size - 2) / sizeof(double);
@@ -147,6 +147,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       in.swing_time = x[230]; in.swing_height = x[231]; in.kp = x[232]; in.kd = x[233]; in.gravity = x[234];
       in.tau_max = (data[1] & 0x80) ? x + 150 : NULL;
       check(hx_mpc_legs_step(&in, &res), res.tau, N);
+      break;
+    }
+    case 23:
+    case 24: {   /* the leg derivatives (three outputs, n x n, n x n, n x 3 or n x n) */
+      const int nn = n * n;
+      const int status = which == 23
+          ? hx_leg_inverse_dynamics_derivatives(leg, x, x + n, x + 2 * n, x + 3 * n, x + 3 * n + 3, out, out + nn, out + 2 * nn)
+          : hx_leg_forward_dynamics_derivatives(leg, x, x + n, x + 2 * n, x + 3 * n, x + 3 * n + 3, out, out + nn, out + 2 * nn);
+      check(status, out, which == 23 ? 2 * nn + 3 * n : 3 * nn);
       break;
     }
     default: {

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..description.model import Robot
-from . import pinocchio_reference
+from . import derivative_checks, pinocchio_reference
 from .results import ROUND_OFF, Accumulator, CheckResult, State, robot_state
 
 REFERENCE = "Pinocchio (original URDF)"
@@ -99,7 +99,10 @@ def against_pinocchio(robot: Robot, lib, samples: int, seed: int, bias_floor: fl
                "reference's rows on the written parameters; the URDF's kinematics are compared here")
         return [a.r if name in KINEMATIC_ROWS + ("platform_inertia",) else
                 CheckResult(name, REFERENCE, 0, 0.0, 0.0, ROUND_OFF, skipped=why) for name, a in acc.items()]
-    return [a.r for a in acc.values()]
+    rows = [a.r for a in acc.values()]
+    if derivative_checks.available(lib):
+        rows += derivative_checks.against_pinocchio(robot, lib, max(3, samples // 10), seed + 1)
+    return rows
 
 
 def _ik_round_trip(robot, lib, ref, Q, acc):

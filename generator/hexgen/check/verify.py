@@ -19,7 +19,7 @@ import numpy as np
 from ..description.model import Robot
 from ..runtime import HexgenLibrary
 from ..runtime.errors import HexgenStatusError
-from . import fdp_checks, mujoco_reference, urdf_checks
+from . import derivative_checks, fdp_checks, mujoco_reference, urdf_checks
 from .base_numeric import friction_torque
 from .reference import LegReference, RobotReference
 from .results import FINITE_DIFF, FLOAT_BUDGET, ROUND_OFF, Accumulator as _Accumulator, CheckResult, State as _State, robot_state as _robot_state
@@ -34,6 +34,8 @@ def verify(robot: Robot, lib: HexgenLibrary, samples: int = 100, seed: int = 0, 
     results += _against_numpy(robot, lib, samples, seed)
     progress("checking identities and finite differences")
     results += _identities(robot, lib, samples, seed + 1)
+    if derivative_checks.available(lib):
+        results += derivative_checks.against_finite_differences(robot, lib, max(5, samples // 10), seed + 6)
     progress("checking the force distribution against outside QP solvers")
     results += fdp_checks.check_fdp(
         robot, lib, max(10, samples // 2), seed + 3,
@@ -57,10 +59,16 @@ def verify(robot: Robot, lib: HexgenLibrary, samples: int = 100, seed: int = 0, 
     return results
 
 
+DERIVATIVE_FLOAT_BUDGET = 1e-2
+
+
 def _as_float_budget(r: CheckResult) -> CheckResult:
     """A row of a float build's table: round-off rows get FLOAT_BUDGET, finite-difference rows are skipped."""
     if r.skipped or r.reference.startswith(("quadprog", "daqp", "clarabel", "infeasible", "OK =>")):
         return r
+    if r.check.endswith("_derivatives") and r.tolerance == ROUND_OFF:
+        # derivatives of the dynamics compose M^-1 with dM/dq qdd and dH/dq: float keeps ~1e-3 of them
+        return CheckResult(r.check, r.reference, r.samples, r.max_abs, r.max_rel, DERIVATIVE_FLOAT_BUDGET)
     if r.tolerance == FINITE_DIFF:
         return CheckResult(r.check, r.reference, 0, 0.0, 0.0, r.tolerance, skipped="finite differences need double")
     if r.reference.startswith("FD(ID"):
