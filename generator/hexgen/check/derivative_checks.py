@@ -49,13 +49,16 @@ def against_finite_differences(robot: Robot, lib, samples: int, seed: int) -> li
     return [a.r for a in acc.values()]
 
 
-def against_pinocchio(robot: Robot, lib, samples: int, seed: int) -> list[CheckResult]:
-    """Rows against Pinocchio on the original URDF (the caller has checked that it loads)."""
+def against_pinocchio(robot: Robot, lib, samples: int, seed: int, torque_floor: float = 1e-12) -> list[CheckResult]:
+    """Rows against Pinocchio on the original URDF (the caller has checked that it loads). torque_floor: the
+    legs' gravity-torque scale (N*m), the floor of the inverse-dynamics row's relative error per rad -- a leg
+    of a few grams has derivatives near 1e-12, where a relative error says nothing."""
     import pinocchio as pin
     ref = pinocchio_reference.PinocchioRobot(robot)
     m, d = ref.fixed, ref.fixed.createData()
     st = State(robot, seed)
     acc = {name: Accumulator(name, "Pinocchio RNEA/ABA derivatives, original URDF", ROUND_OFF) for name in ROWS}
+    acc[ROWS[0]].floor = torque_floor
     n, L = robot.leg_dof, robot.num_legs
     for _ in range(samples):
         legs = [st.leg(leg) for leg in robot.legs]

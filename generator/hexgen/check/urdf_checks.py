@@ -101,7 +101,7 @@ def against_pinocchio(robot: Robot, lib, samples: int, seed: int, bias_floor: fl
                 CheckResult(name, REFERENCE, 0, 0.0, 0.0, ROUND_OFF, skipped=why) for name, a in acc.items()]
     rows = [a.r for a in acc.values()]
     if derivative_checks.available(lib):
-        rows += derivative_checks.against_pinocchio(robot, lib, max(3, samples // 10), seed + 1)
+        rows += derivative_checks.against_pinocchio(robot, lib, max(3, samples // 10), seed + 1, bias_floor)
     return rows
 
 
