@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from hexgen.check.derivative_checks import finite_difference_references as _fd_references
 from hexgen.check.reference import LegReference
 from hexgen.description import load_robot
 from hexgen.toolchain.model import build_model
@@ -18,28 +19,9 @@ from conftest import PAPER, QUADRUPED
 HX_OK, HX_ERR_NULL, HX_ERR_LEG_INDEX, HX_ERR_NONFINITE_INPUT = 0, 1, 2, 3
 
 
-def _central(fun, x, h=1e-6):
-    return np.column_stack([(fun(x + h * e) - fun(x - h * e)) / (2 * h) for e in np.eye(len(x))])
-
-
 def _state(rng, n):
     return (rng.uniform(-1.2, 1.2, n), rng.normal(0, 1.5, n), rng.normal(0, 4, n), np.array([0.4, -0.3, -9.81]),
             rng.normal(0, 20, 3))
-
-
-def _fd_references(ref, q, qd, qdd, g, f):
-    """Central differences of the NumPy Newton-Euler: (dtau/dq, dtau/dqd, dtau/df), (dqdd/dq, dqdd/dqd, dqdd/dtau)
-    at tau = the inverse dynamics of (q, qd, qdd). Steps: 1e-5 rad in q (truncation ~1e-10, round-off ~1e-9);
-    1e-3 in qd, f and tau, in which the dynamics are quadratic or linear, so that central differences are exact
-    but for round-off, which a small step would amplify (the NumPy forward dynamics loses ~1e-11 absolute)."""
-    tau = ref.inverse_dynamics(q, qd, qdd, g, f)
-    inverse = (_central(lambda x: ref.inverse_dynamics(x, qd, qdd, g, f), q, 1e-5),
-               _central(lambda x: ref.inverse_dynamics(q, x, qdd, g, f), qd, 1e-3),
-               _central(lambda x: ref.inverse_dynamics(q, qd, qdd, g, x), f, 1e-3))
-    forward = (_central(lambda x: ref.forward_dynamics(x, qd, tau, g, f), q, 1e-5),
-               _central(lambda x: ref.forward_dynamics(q, x, tau, g, f), qd, 1e-3),
-               _central(lambda x: ref.forward_dynamics(q, qd, x, g, f), tau, 1e-3))
-    return tau, inverse, forward
 
 
 @pytest.fixture(scope="module")

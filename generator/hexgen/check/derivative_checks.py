@@ -28,6 +28,19 @@ def _central(fun, x, h):
     return np.column_stack([(fun(x + h * e) - fun(x - h * e)) / (2 * h) for e in np.eye(len(x))])
 
 
+def finite_difference_references(ref: LegReference, q, qd, qdd, g, f):
+    """Central differences of the NumPy Newton-Euler (steps in the module's docstring): tau = the inverse
+    dynamics of (q, qd, qdd), (dtau/dq, dtau/dqd, dtau/df) and, at that tau, (dqdd/dq, dqdd/dqd, dqdd/dtau)."""
+    tau = ref.inverse_dynamics(q, qd, qdd, g, f)
+    inverse = (_central(lambda x: ref.inverse_dynamics(x, qd, qdd, g, f), q, 1e-5),
+               _central(lambda x: ref.inverse_dynamics(q, x, qdd, g, f), qd, 1e-3),
+               _central(lambda x: ref.inverse_dynamics(q, qd, qdd, g, x), f, 1e-3))
+    forward = (_central(lambda x: ref.forward_dynamics(x, qd, tau, g, f), q, 1e-5),
+               _central(lambda x: ref.forward_dynamics(q, x, tau, g, f), qd, 1e-3),
+               _central(lambda x: ref.forward_dynamics(q, qd, x, g, f), tau, 1e-3))
+    return tau, inverse, forward
+
+
 def against_finite_differences(robot: Robot, lib, samples: int, seed: int) -> list[CheckResult]:
     st = State(robot, seed)
     acc = {name: Accumulator(name, "central differences of NumPy RNEA", FINITE_DIFF, floor=1.0) for name in ROWS}
@@ -35,13 +48,7 @@ def against_finite_differences(robot: Robot, lib, samples: int, seed: int) -> li
         ref = LegReference(leg)
         for _ in range(samples):
             q, qd, qdd, g, f = st.leg(leg)
-            tau = ref.inverse_dynamics(q, qd, qdd, g, f)
-            want_inv = (_central(lambda x: ref.inverse_dynamics(x, qd, qdd, g, f), q, 1e-5),
-                        _central(lambda x: ref.inverse_dynamics(q, x, qdd, g, f), qd, 1e-3),
-                        _central(lambda x: ref.inverse_dynamics(q, qd, qdd, g, x), f, 1e-3))
-            want_fwd = (_central(lambda x: ref.forward_dynamics(x, qd, tau, g, f), q, 1e-5),
-                        _central(lambda x: ref.forward_dynamics(q, x, tau, g, f), qd, 1e-3),
-                        _central(lambda x: ref.forward_dynamics(q, qd, x, g, f), tau, 1e-3))
+            tau, want_inv, want_fwd = finite_difference_references(ref, q, qd, qdd, g, f)
             for name, fn, third, want in ((ROWS[0], INVERSE, qdd, want_inv), (ROWS[1], FORWARD, tau, want_fwd)):
                 status, got = lib.call(fn, j, q, qd, third, g, f)
                 acc[name].add(np.concatenate(got) if status == 0 else np.full(sum(w.size for w in want), np.inf),
